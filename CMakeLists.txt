@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.20)
+project(ocean LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(OCEAN_NATIVE "Compile with -march=native" ON)
+option(OCEAN_BUILD_TESTS "Build the unit tests" ON)
+option(OCEAN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(OCEAN_WITH_MUJOCO "Benchmark against MuJoCo when libmujoco-dev is installed" ON)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen is
+  # compiled for AVX-512 (GCC bug 105593, fixed in GCC 13).
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
+if(OCEAN_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Eigen's matrix products keep their packing buffers on the stack up to this size (default
+# 128 KiB); the products of our networks need up to about 2 MiB, and on the heap they would be
+# allocated on every call. Must be the same in every translation unit.
+add_compile_definitions(EIGEN_STACK_ALLOCATION_LIMIT=4194304)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(box2d REQUIRED)
+# Bullet's own CONFIG file has relative paths on Debian 12: use CMake's FindBullet module.
+find_package(Bullet MODULE REQUIRED)
+if(OCEAN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+endif()
+if(OCEAN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+if(OCEAN_WITH_MUJOCO)
+  find_package(mujoco QUIET)  # needs libqhull-dev beside libmujoco-dev on Debian 12
+endif()
+
+include(cmake/ocean.cmake)
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(agents)
+add_subdirectory(sim)
+add_subdirectory(tasks)
+add_subdirectory(ocean)
+add_subdirectory(bench)

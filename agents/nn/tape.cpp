@@ -1,0 +1,628 @@
+#include "agents/nn/tape.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ocean::nn {
+
+double digamma(double x) {
+  double result = 0.0;
+  while (x < 10.0) {  // psi(x) = psi(x + 1) - 1/x
+    result -= 1.0 / x;
+    x += 1.0;
+  }
+  const double f = 1.0 / (x * x);
+  // Asymptotic series: log x - 1/(2x) - sum B_2k / (2k x^2k).
+  result += std::log(x) - 0.5 / x -
+            f * (1.0 / 12 - f * (1.0 / 120 - f * (1.0 / 252 - f * (1.0 / 240 - f * (1.0 / 132)))));
+  return result;
+}
+
+double trigamma(double x) {
+  double result = 0.0;
+  while (x < 10.0) {  // psi'(x) = psi'(x + 1) + 1/x^2
+    result += 1.0 / (x * x);
+    x += 1.0;
+  }
+  const double f = 1.0 / (x * x);
+  // Asymptotic series: 1/x + 1/(2x^2) + sum B_2k / x^(2k+1).
+  result += 1.0 / x + f / 2.0 +
+            f / x * (1.0 / 6 - f * (1.0 / 30 - f * (1.0 / 42 - f * (1.0 / 30 - f * (5.0 / 66)))));
+  return result;
+}
+
+namespace {
+
+// Copies x (shape (1, C), (R, 1), (1, 1) or (R, C)) broadcast to (R, C) into out.
+template <class M>
+void expand(const M& x, Eigen::Index rows, Eigen::Index cols, M& out) {
+  out.resize(rows, cols);
+  if (x.rows() == rows && x.cols() == cols)
+    out = x;
+  else if (x.rows() == 1 && x.cols() == cols)
+    out.rowwise() = x.row(0);
+  else if (x.cols() == 1 && x.rows() == rows)
+    out.colwise() = x.col(0);
+  else
+    out.setConstant(x(0, 0));
+}
+
+bool broadcastable(Eigen::Index r, Eigen::Index c, Eigen::Index rows, Eigen::Index cols) {
+  return (r == rows || r == 1) && (c == cols || c == 1);
+}
+
+std::string shape(Eigen::Index r, Eigen::Index c) {
+  return "(" + std::to_string(r) + ", " + std::to_string(c) + ")";
+}
+
+}  // namespace
+
+template <class T>
+typename Tape<T>::Node& Tape<T>::push(Op op, int a, int b) {
+  if (size_ == static_cast<int>(nodes_.size())) nodes_.emplace_back();
+  Node& n = nodes_[size_++];
+  n.op = op;
+  n.a = a;
+  n.b = b;
+  n.c = -1;
+  n.param = nullptr;
+  n.requires_grad = (a >= 0 && nodes_[a].requires_grad) || (b >= 0 && nodes_[b].requires_grad);
+  return n;
+}
+
+template <class T>
+const typename Tape<T>::M& Tape<T>::value(Var v) const {
+  const Node& n = nodes_[v.id];
+  if (n.op == Op::kParam) return n.param->value;
+  if (n.op == Op::kDetach) return value(Var{n.a});
+  return n.val;
+}
+
+template <class T>
+Var Tape<T>::param(Param<T>& p) {
+  Node& n = push(Op::kParam);
+  n.param = &p;
+  n.requires_grad = true;
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::input(const M& x, bool requires_grad) {
+  Node& n = push(Op::kInput);
+  n.val = x;
+  n.requires_grad = requires_grad;
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::fill(Eigen::Index rows, Eigen::Index cols, T value) {
+  Node& n = push(Op::kInput);
+  n.val.setConstant(rows, cols, value);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::matmul(Var a, Var b) {
+  const M& va = value(a);
+  const M& vb = value(b);
+  if (va.cols() != vb.rows())
+    throw std::invalid_argument("matmul: shapes " + shape(va.rows(), va.cols()) + " x " +
+                                shape(vb.rows(), vb.cols()));
+  Node& n = push(Op::kMatmul, a.id, b.id);
+  gemm(n.val, value(a), false, value(b), false, false);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::linear(Var x, Var w, Var b) {
+  const M& vx = value(x);
+  const M& vw = value(w);
+  const M& vb = value(b);
+  if (vx.cols() != vw.rows() || vb.rows() != 1 || vb.cols() != vw.cols())
+    throw std::invalid_argument("linear: x " + shape(vx.rows(), vx.cols()) + ", w " +
+                                shape(vw.rows(), vw.cols()) + ", b " + shape(vb.rows(), vb.cols()));
+  Node& n = push(Op::kLinear, x.id, w.id);
+  n.c = b.id;
+  n.requires_grad = n.requires_grad || nodes_[b.id].requires_grad;
+  gemm(n.val, value(x), false, value(w), false, false);
+  n.val.rowwise() += value(b).row(0);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::binary(Op op, Var a, Var b) {
+  const Eigen::Index rows = std::max(value(a).rows(), value(b).rows());
+  const Eigen::Index cols = std::max(value(a).cols(), value(b).cols());
+  if (!broadcastable(value(a).rows(), value(a).cols(), rows, cols) ||
+      !broadcastable(value(b).rows(), value(b).cols(), rows, cols))
+    throw std::invalid_argument("elementwise op: shapes " +
+                                shape(value(a).rows(), value(a).cols()) + " and " +
+                                shape(value(b).rows(), value(b).cols()) + " do not broadcast");
+  Node& n = push(op, a.id, b.id);
+  expand(value(a), rows, cols, n.aux);
+  expand(value(b), rows, cols, n.tmp);
+  auto x = n.aux.array();
+  auto y = n.tmp.array();
+  n.val.resize(rows, cols);  // assignments below go through array views, which do not resize
+  switch (op) {
+    case Op::kAdd: n.val.array() = x + y; break;
+    case Op::kSub: n.val.array() = x - y; break;
+    case Op::kMul: n.val.array() = x * y; break;
+    case Op::kDiv: n.val.array() = x / y; break;
+    case Op::kMin: n.val.array() = x.min(y); break;
+    case Op::kMax: n.val.array() = x.max(y); break;
+    default: break;
+  }
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::add(Var a, Var b) { return binary(Op::kAdd, a, b); }
+template <class T>
+Var Tape<T>::sub(Var a, Var b) { return binary(Op::kSub, a, b); }
+template <class T>
+Var Tape<T>::mul(Var a, Var b) { return binary(Op::kMul, a, b); }
+template <class T>
+Var Tape<T>::div(Var a, Var b) { return binary(Op::kDiv, a, b); }
+template <class T>
+Var Tape<T>::minimum(Var a, Var b) { return binary(Op::kMin, a, b); }
+template <class T>
+Var Tape<T>::maximum(Var a, Var b) { return binary(Op::kMax, a, b); }
+
+template <class T>
+Var Tape<T>::affine(Var a, T scale, T shift) {
+  Node& n = push(Op::kAffine, a.id);
+  n.s0 = scale;
+  n.s1 = shift;
+  n.val = (scale * value(a).array() + shift).matrix();
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::unary(Op op, Var a) {
+  Node& n = push(op, a.id);
+  const auto x = value(a).array();
+  n.val.resize(value(a).rows(), value(a).cols());
+  auto y = n.val.array();
+  switch (op) {
+    case Op::kRelu: y = x.max(T(0)); break;
+    case Op::kTanh: y = x.tanh(); break;
+    case Op::kSigmoid: y = T(1) / (T(1) + (-x).exp()); break;
+    case Op::kExp: y = x.exp(); break;
+    case Op::kLog: y = x.log(); break;
+    case Op::kSoftplus:
+      y = x.max(T(0)) + (-x.abs()).exp().log1p();
+      n.aux = (T(1) / (T(1) + (-x).exp())).matrix();
+      break;
+    case Op::kSquare: y = x.square(); break;
+    case Op::kSqrt: y = x.sqrt(); break;
+    case Op::kLgamma:
+      n.aux.resize(x.rows(), x.cols());
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        n.val.data()[i] = static_cast<T>(std::lgamma(static_cast<double>(value(a).data()[i])));
+        n.aux.data()[i] = static_cast<T>(nn::digamma(static_cast<double>(value(a).data()[i])));
+      }
+      break;
+    case Op::kDigamma:
+      n.aux.resize(x.rows(), x.cols());
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        n.val.data()[i] = static_cast<T>(nn::digamma(static_cast<double>(value(a).data()[i])));
+        n.aux.data()[i] = static_cast<T>(trigamma(static_cast<double>(value(a).data()[i])));
+      }
+      break;
+    default: break;
+  }
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::relu(Var a) { return unary(Op::kRelu, a); }
+template <class T>
+Var Tape<T>::tanh(Var a) { return unary(Op::kTanh, a); }
+template <class T>
+Var Tape<T>::sigmoid(Var a) { return unary(Op::kSigmoid, a); }
+template <class T>
+Var Tape<T>::exp(Var a) { return unary(Op::kExp, a); }
+template <class T>
+Var Tape<T>::log(Var a) { return unary(Op::kLog, a); }
+template <class T>
+Var Tape<T>::softplus(Var a) { return unary(Op::kSoftplus, a); }
+template <class T>
+Var Tape<T>::square(Var a) { return unary(Op::kSquare, a); }
+template <class T>
+Var Tape<T>::sqrt(Var a) { return unary(Op::kSqrt, a); }
+template <class T>
+Var Tape<T>::lgamma(Var a) { return unary(Op::kLgamma, a); }
+template <class T>
+Var Tape<T>::digamma(Var a) { return unary(Op::kDigamma, a); }
+
+template <class T>
+Var Tape<T>::clamp(Var a, T lo, T hi) {
+  Node& n = push(Op::kClamp, a.id);
+  n.s0 = lo;
+  n.s1 = hi;
+  n.val = value(a).cwiseMax(lo).cwiseMin(hi);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::pointwise(Var a, const M& value_, const M& derivative) {
+  const M& va = value(a);
+  if (value_.rows() != va.rows() || value_.cols() != va.cols() ||
+      derivative.rows() != va.rows() || derivative.cols() != va.cols())
+    throw std::invalid_argument("pointwise: value and derivative must have the operand's shape " +
+                                shape(va.rows(), va.cols()));
+  Node& n = push(Op::kPointwise, a.id);
+  n.val = value_;
+  n.aux = derivative;
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::softmax(Var a) {
+  Node& n = push(Op::kSoftmax, a.id);
+  const M& x = value(a);
+  n.val.resize(x.rows(), x.cols());
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    n.val.row(r) = (x.row(r).array() - x.row(r).maxCoeff()).exp().matrix();
+    n.val.row(r) /= n.val.row(r).sum();
+  }
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::log_softmax(Var a) {
+  Node& n = push(Op::kLogSoftmax, a.id);
+  const M& x = value(a);
+  n.val.resize(x.rows(), x.cols());
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    const T m = x.row(r).maxCoeff();
+    const T lse = m + std::log((x.row(r).array() - m).exp().sum());
+    n.val.row(r).array() = x.row(r).array() - lse;
+  }
+  n.aux = n.val.array().exp().matrix();
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::sum(Var a, Axis axis) {
+  Node& n = push(Op::kSum, a.id);
+  n.axis = axis;
+  const M& x = value(a);
+  if (axis == Axis::kRows)
+    n.val = x.colwise().sum();
+  else if (axis == Axis::kCols)
+    n.val = x.rowwise().sum();
+  else
+    n.val.setConstant(1, 1, x.sum());
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::mean(Var a, Axis axis) {
+  Node& n = push(Op::kMean, a.id);
+  n.axis = axis;
+  const M& x = value(a);
+  if (axis == Axis::kRows)
+    n.val = x.colwise().mean();
+  else if (axis == Axis::kCols)
+    n.val = x.rowwise().mean();
+  else
+    n.val.setConstant(1, 1, x.mean());
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::concat(std::span<const Var> parts) {
+  if (parts.empty()) throw std::invalid_argument("concat: no parts");
+  const Eigen::Index rows = value(parts[0]).rows();
+  Eigen::Index cols = 0;
+  for (Var p : parts) {
+    if (value(p).rows() != rows)
+      throw std::invalid_argument("concat: parts have " + std::to_string(rows) + " and " +
+                                  std::to_string(value(p).rows()) + " rows");
+    cols += value(p).cols();
+  }
+  Node& n = push(Op::kConcat);
+  n.list.clear();
+  for (Var p : parts) {
+    n.list.push_back(p.id);
+    n.requires_grad = n.requires_grad || nodes_[p.id].requires_grad;
+  }
+  n.val.resize(rows, cols);
+  Eigen::Index at = 0;
+  for (Var p : parts) {
+    const M& v = value(p);
+    n.val.middleCols(at, v.cols()) = v;
+    at += v.cols();
+  }
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::slice_cols(Var a, Eigen::Index start, Eigen::Index count) {
+  if (start < 0 || count < 0 || start + count > value(a).cols())
+    throw std::invalid_argument("slice_cols: columns [" + std::to_string(start) + ", " +
+                                std::to_string(start + count) + ") of " +
+                                std::to_string(value(a).cols()));
+  Node& n = push(Op::kSliceCols, a.id);
+  n.i0 = start;
+  n.i1 = count;
+  n.val = value(a).middleCols(start, count);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::slice_rows(Var a, Eigen::Index start, Eigen::Index count) {
+  if (start < 0 || count < 0 || start + count > value(a).rows())
+    throw std::invalid_argument("slice_rows: rows [" + std::to_string(start) + ", " +
+                                std::to_string(start + count) + ") of " +
+                                std::to_string(value(a).rows()));
+  Node& n = push(Op::kSliceRows, a.id);
+  n.i0 = start;
+  n.i1 = count;
+  n.val = value(a).middleRows(start, count);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::gather_rows(Var a, std::span<const int> index) {
+  const Eigen::Index rows = value(a).rows();
+  for (int i : index)
+    if (i < 0 || i >= rows)
+      throw std::invalid_argument("gather_rows: index " + std::to_string(i) + " outside [0, " +
+                                  std::to_string(rows) + ")");
+  Node& n = push(Op::kGather, a.id);
+  n.list.assign(index.begin(), index.end());
+  const M& x = value(a);
+  n.val.resize(static_cast<Eigen::Index>(index.size()), x.cols());
+  for (size_t i = 0; i < index.size(); ++i) n.val.row(i) = x.row(index[i]);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::repeat_rows(Var a, Eigen::Index times) {
+  Node& n = push(Op::kRepeat, a.id);
+  n.i0 = times;
+  const M& x = value(a);
+  n.val.resize(x.rows() * times, x.cols());
+  for (Eigen::Index r = 0; r < x.rows(); ++r) n.val.middleRows(r * times, times).rowwise() = x.row(r);
+  return Var{size_ - 1};
+}
+
+template <class T>
+Var Tape<T>::detach(Var a) {
+  Node& n = push(Op::kDetach, a.id);
+  n.requires_grad = false;
+  return Var{size_ - 1};
+}
+
+template <class T>
+void Tape<T>::backward(Var loss) {
+  const M& v = value(loss);
+  if (v.rows() != 1 || v.cols() != 1)
+    throw std::invalid_argument("backward: the loss must be (1, 1), got " +
+                                shape(v.rows(), v.cols()));
+  Node& n = nodes_[loss.id];
+  for (int i = 0; i < size_; ++i) nodes_[i].has_grad = false;
+  n.grad.setConstant(1, 1, T(1));
+  n.has_grad = true;
+  backward_from(loss.id);
+}
+
+template <class T>
+void Tape<T>::backward(Var out, const M& seed) {
+  const M& v = value(out);
+  if (seed.rows() != v.rows() || seed.cols() != v.cols())
+    throw std::invalid_argument("backward: seed shape " + shape(seed.rows(), seed.cols()) +
+                                " differs from the node's " + shape(v.rows(), v.cols()));
+  for (int i = 0; i < size_; ++i) nodes_[i].has_grad = false;
+  nodes_[out.id].grad = seed;
+  nodes_[out.id].has_grad = true;
+  backward_from(out.id);
+}
+
+template <class T>
+void Tape<T>::backward_from(int out) {
+  for (int i = out; i >= 0; --i)
+    if (nodes_[i].requires_grad && nodes_[i].has_grad) backprop(i);
+  for (int i = 0; i <= out; ++i) {
+    Node& n = nodes_[i];
+    if (!n.requires_grad) continue;
+    if (!n.has_grad) {
+      const M& v = value(Var{i});
+      n.grad.setZero(v.rows(), v.cols());
+    }
+    if (n.op == Op::kParam && n.has_grad) {
+      Param<T>& p = *n.param;
+      if (p.grad.rows() != p.value.rows() || p.grad.cols() != p.value.cols())
+        p.grad = n.grad;
+      else
+        p.grad += n.grad;
+    }
+  }
+}
+
+template <class T>
+void Tape<T>::backprop(int i) {
+  Node& n = nodes_[i];
+  const M& g = n.grad;
+  // Adds `expr` into node k's gradient: the first contribution assigns, later ones add.
+  auto acc = [&](int k, const auto& expr) {
+    Node& t = nodes_[k];
+    if (!t.requires_grad) return;
+    if (t.has_grad) {
+      t.grad += expr;
+    } else {
+      t.grad = expr;
+      t.has_grad = true;
+    }
+  };
+  // Gives node k a zero gradient to add blocks into.
+  auto zeroed = [&](int k) -> M& {
+    Node& t = nodes_[k];
+    if (!t.has_grad) {
+      const M& v = value(Var{k});
+      t.grad.setZero(v.rows(), v.cols());
+      t.has_grad = true;
+    }
+    return t.grad;
+  };
+  // Adds a full-shape gradient G into operand k, summing over its broadcast dimensions.
+  auto acc_reduced = [&](int k, const M& full) {
+    const M& v = value(Var{k});
+    if (v.rows() == full.rows() && v.cols() == full.cols())
+      acc(k, full);
+    else if (v.rows() == 1 && v.cols() == full.cols())
+      acc(k, full.colwise().sum());
+    else if (v.cols() == 1 && v.rows() == full.rows())
+      acc(k, full.rowwise().sum());
+    else
+      acc(k, M::Constant(1, 1, full.sum()));
+  };
+  auto gemm_acc = [&](int k, const M& a, bool ta, const M& b, bool tb) {
+    Node& t = nodes_[k];
+    if (!t.requires_grad) return;
+    gemm(t.grad, a, ta, b, tb, t.has_grad);
+    t.has_grad = true;
+  };
+  const auto ga = g.array();
+
+  switch (n.op) {
+    case Op::kParam:
+    case Op::kInput:
+    case Op::kDetach:
+      break;
+    case Op::kMatmul:  // C = A B: dA = dC B^T, dB = A^T dC
+      gemm_acc(n.a, g, false, value(Var{n.b}), true);
+      gemm_acc(n.b, value(Var{n.a}), true, g, false);
+      break;
+    case Op::kLinear:  // Y = X W + b: dX = dY W^T, dW = X^T dY, db = sum_rows dY
+      gemm_acc(n.a, g, false, value(Var{n.b}), true);
+      gemm_acc(n.b, value(Var{n.a}), true, g, false);
+      acc(n.c, g.colwise().sum());
+      break;
+    case Op::kAdd:
+    case Op::kSub:
+    case Op::kMul:
+    case Op::kDiv:
+    case Op::kMin:
+    case Op::kMax: {
+      const auto x = n.aux.array();  // operands broadcast to the output's shape
+      const auto y = n.tmp.array();
+      M& full = n.tmp2;
+      full.resize(g.rows(), g.cols());
+      if (nodes_[n.a].requires_grad) {
+        switch (n.op) {
+          case Op::kMul: full.array() = ga * y; break;
+          case Op::kDiv: full.array() = ga / y; break;
+          case Op::kMin: full.array() = (x <= y).select(ga, T(0)); break;
+          case Op::kMax: full.array() = (x >= y).select(ga, T(0)); break;
+          default: full = g; break;
+        }
+        acc_reduced(n.a, full);
+      }
+      if (nodes_[n.b].requires_grad) {
+        switch (n.op) {
+          case Op::kSub: full = -g; break;
+          case Op::kMul: full.array() = ga * x; break;
+          case Op::kDiv: full.array() = -ga * n.val.array() / y; break;
+          case Op::kMin: full.array() = (x <= y).select(T(0), ga); break;
+          case Op::kMax: full.array() = (x >= y).select(T(0), ga); break;
+          default: full = g; break;
+        }
+        acc_reduced(n.b, full);
+      }
+      break;
+    }
+    case Op::kAffine: acc(n.a, n.s0 * g); break;
+    case Op::kRelu: acc(n.a, (n.val.array() > T(0)).select(ga, T(0)).matrix()); break;
+    case Op::kTanh: acc(n.a, (ga * (T(1) - n.val.array().square())).matrix()); break;
+    case Op::kSigmoid: acc(n.a, (ga * n.val.array() * (T(1) - n.val.array())).matrix()); break;
+    case Op::kExp: acc(n.a, (ga * n.val.array()).matrix()); break;
+    case Op::kLog: acc(n.a, (ga / value(Var{n.a}).array()).matrix()); break;
+    case Op::kSoftplus:
+    case Op::kLgamma:
+    case Op::kDigamma:
+    case Op::kPointwise: acc(n.a, (ga * n.aux.array()).matrix()); break;
+    case Op::kSquare: acc(n.a, (T(2) * ga * value(Var{n.a}).array()).matrix()); break;
+    case Op::kSqrt: acc(n.a, (T(0.5) * ga / n.val.array()).matrix()); break;
+    case Op::kClamp: {
+      const auto x = value(Var{n.a}).array();
+      acc(n.a, ((x >= n.s0) && (x <= n.s1)).select(ga, T(0)).matrix());
+      break;
+    }
+    case Op::kSoftmax: {  // dx = y * (g - sum_j g_j y_j)
+      M& full = n.tmp2;
+      full.resize(g.rows(), g.cols());
+      for (Eigen::Index r = 0; r < g.rows(); ++r) {
+        const T dot = g.row(r).dot(n.val.row(r));
+        full.row(r).array() = n.val.row(r).array() * (g.row(r).array() - dot);
+      }
+      acc(n.a, full);
+      break;
+    }
+    case Op::kLogSoftmax: {  // dx = g - softmax * sum_j g_j
+      M& full = n.tmp2;
+      full.resize(g.rows(), g.cols());
+      for (Eigen::Index r = 0; r < g.rows(); ++r)
+        full.row(r) = g.row(r) - n.aux.row(r) * g.row(r).sum();
+      acc(n.a, full);
+      break;
+    }
+    case Op::kSum:
+    case Op::kMean: {
+      const M& x = value(Var{n.a});
+      M& full = n.tmp2;
+      full.resize(x.rows(), x.cols());
+      T scale = T(1);
+      if (n.axis == Axis::kRows) {
+        full.rowwise() = g.row(0);
+        if (n.op == Op::kMean) scale = T(1) / T(x.rows());
+      } else if (n.axis == Axis::kCols) {
+        full.colwise() = g.col(0);
+        if (n.op == Op::kMean) scale = T(1) / T(x.cols());
+      } else {
+        full.setConstant(g(0, 0));
+        if (n.op == Op::kMean) scale = T(1) / T(x.size());
+      }
+      if (scale != T(1)) full *= scale;
+      acc(n.a, full);
+      break;
+    }
+    case Op::kConcat: {
+      Eigen::Index at = 0;
+      for (int k : n.list) {
+        const Eigen::Index c = value(Var{k}).cols();
+        acc(k, g.middleCols(at, c));
+        at += c;
+      }
+      break;
+    }
+    case Op::kSliceCols:
+      if (nodes_[n.a].requires_grad) zeroed(n.a).middleCols(n.i0, n.i1) += g;
+      break;
+    case Op::kSliceRows:
+      if (nodes_[n.a].requires_grad) zeroed(n.a).middleRows(n.i0, n.i1) += g;
+      break;
+    case Op::kGather:
+      if (nodes_[n.a].requires_grad) {
+        M& t = zeroed(n.a);
+        for (size_t r = 0; r < n.list.size(); ++r) t.row(n.list[r]) += g.row(r);
+      }
+      break;
+    case Op::kRepeat:
+      if (nodes_[n.a].requires_grad) {
+        M& t = zeroed(n.a);
+        for (Eigen::Index r = 0; r < t.rows(); ++r)
+          t.row(r) += g.middleRows(r * n.i0, n.i0).colwise().sum();
+      }
+      break;
+  }
+}
+
+template class Tape<float>;
+template class Tape<double>;
+
+}  // namespace ocean::nn

@@ -1,0 +1,220 @@
+// Finite-difference checks of every tape operation (double precision), shape errors, and the
+// detached branch.
+#include "agents/nn/tape.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agents/nn/gradcheck.h"
+#include "agents/nn/layers.h"
+#include "agents/nn/rng.h"
+
+namespace ocean::nn {
+namespace {
+
+using M = Matrix<double>;
+using TapeD = Tape<double>;
+constexpr double kTol = 1e-6;  // central differences with eps 1e-6 in double: error ~1e-9
+
+Param<double> make(const std::string& name, int r, int c, double lo, double hi, Rng& rng) {
+  Param<double> p;
+  p.name = name;
+  p.value.resize(r, c);
+  fill_uniform<double>(p.value, lo, hi, rng);
+  return p;
+}
+
+// Reduces any node to a scalar with fixed random weights, so every entry's gradient differs.
+Var weigh(TapeD& t, Var v, uint64_t seed = 99) {
+  Rng rng(seed);
+  M w(t.value(v).rows(), t.value(v).cols());
+  fill_uniform<double>(w, -1.0, 1.0, rng);
+  return t.sum(t.mul(v, t.input(w)));
+}
+
+struct UnaryCase {
+  const char* name;
+  double lo, hi;  // input domain
+  Var (*op)(TapeD&, Var);
+};
+
+class Unary : public ::testing::TestWithParam<UnaryCase> {};
+
+TEST_P(Unary, MatchesFiniteDifference) {
+  const UnaryCase& c = GetParam();
+  Rng rng(1);
+  Param<double> x = make("x", 4, 5, c.lo, c.hi, rng);
+  EXPECT_LT(gradient_error({&x}, [&](TapeD& t) { return weigh(t, c.op(t, t.param(x))); }), kTol)
+      << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Ops, Unary,
+    ::testing::Values(
+        UnaryCase{"relu", -1, 1, [](TapeD& t, Var a) { return t.relu(a); }},
+        UnaryCase{"tanh", -2, 2, [](TapeD& t, Var a) { return t.tanh(a); }},
+        UnaryCase{"sigmoid", -3, 3, [](TapeD& t, Var a) { return t.sigmoid(a); }},
+        UnaryCase{"exp", -2, 2, [](TapeD& t, Var a) { return t.exp(a); }},
+        UnaryCase{"log", 0.1, 3, [](TapeD& t, Var a) { return t.log(a); }},
+        UnaryCase{"softplus", -25, 25, [](TapeD& t, Var a) { return t.softplus(a); }},
+        UnaryCase{"square", -2, 2, [](TapeD& t, Var a) { return t.square(a); }},
+        UnaryCase{"sqrt", 0.1, 3, [](TapeD& t, Var a) { return t.sqrt(a); }},
+        UnaryCase{"clamp", -2, 2, [](TapeD& t, Var a) { return t.clamp(a, -1.0, 1.0); }},
+        UnaryCase{"affine", -2, 2, [](TapeD& t, Var a) { return t.affine(a, -1.5, 0.3); }},
+        UnaryCase{"lgamma", 0.05, 8, [](TapeD& t, Var a) { return t.lgamma(a); }},
+        UnaryCase{"digamma", 0.05, 8, [](TapeD& t, Var a) { return t.digamma(a); }},
+        UnaryCase{"softmax", -3, 3, [](TapeD& t, Var a) { return t.softmax(a); }},
+        UnaryCase{"log_softmax", -3, 3, [](TapeD& t, Var a) { return t.log_softmax(a); }},
+        UnaryCase{"sum_rows", -1, 1, [](TapeD& t, Var a) { return t.sum(a, Axis::kRows); }},
+        UnaryCase{"sum_cols", -1, 1, [](TapeD& t, Var a) { return t.sum(a, Axis::kCols); }},
+        UnaryCase{"sum_all", -1, 1, [](TapeD& t, Var a) { return t.sum(a, Axis::kAll); }},
+        UnaryCase{"mean_rows", -1, 1, [](TapeD& t, Var a) { return t.mean(a, Axis::kRows); }},
+        UnaryCase{"mean_cols", -1, 1, [](TapeD& t, Var a) { return t.mean(a, Axis::kCols); }},
+        UnaryCase{"mean_all", -1, 1, [](TapeD& t, Var a) { return t.mean(a, Axis::kAll); }},
+        UnaryCase{"slice_cols", -1, 1, [](TapeD& t, Var a) { return t.slice_cols(a, 1, 3); }},
+        UnaryCase{"slice_rows", -1, 1, [](TapeD& t, Var a) { return t.slice_rows(a, 1, 2); }},
+        UnaryCase{"repeat_rows", -1, 1, [](TapeD& t, Var a) { return t.repeat_rows(a, 3); }},
+        UnaryCase{"gather_rows", -1, 1,
+                  [](TapeD& t, Var a) {
+                    static const int idx[] = {3, 0, 0, 2, 3};
+                    return t.gather_rows(a, idx);
+                  }},
+        UnaryCase{"concat_self", -1, 1, [](TapeD& t, Var a) { return t.concat({a, t.tanh(a), a}); }}),
+    [](const ::testing::TestParamInfo<UnaryCase>& i) { return std::string(i.param.name); });
+
+struct BinaryCase {
+  const char* name;
+  Var (*op)(TapeD&, Var, Var);
+};
+
+class Binary : public ::testing::TestWithParam<BinaryCase> {};
+
+// Every broadcast pairing: (R, C) with (R, C), (1, C), (R, 1), (1, 1), in both orders.
+TEST_P(Binary, MatchesFiniteDifferenceWithBroadcasting) {
+  const BinaryCase& c = GetParam();
+  const int shapes[][2] = {{4, 5}, {1, 5}, {4, 1}, {1, 1}};
+  for (const auto& sb : shapes) {
+    for (bool swap : {false, true}) {
+      Rng rng(2);
+      // Positive operands away from zero keep div smooth; distinct values keep min/max smooth.
+      Param<double> a = make("a", 4, 5, 0.5, 2.0, rng);
+      Param<double> b = make("b", sb[0], sb[1], 0.5, 2.0, rng);
+      const double err = gradient_error({&a, &b}, [&](TapeD& t) {
+        Var x = t.param(a), y = t.param(b);
+        return weigh(t, swap ? c.op(t, y, x) : c.op(t, x, y));
+      });
+      EXPECT_LT(err, kTol) << c.name << " with (" << sb[0] << ", " << sb[1] << ")"
+                           << (swap ? " first" : " second");
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Ops, Binary,
+    ::testing::Values(BinaryCase{"add", [](TapeD& t, Var a, Var b) { return t.add(a, b); }},
+                      BinaryCase{"sub", [](TapeD& t, Var a, Var b) { return t.sub(a, b); }},
+                      BinaryCase{"mul", [](TapeD& t, Var a, Var b) { return t.mul(a, b); }},
+                      BinaryCase{"div", [](TapeD& t, Var a, Var b) { return t.div(a, b); }},
+                      BinaryCase{"minimum", [](TapeD& t, Var a, Var b) { return t.minimum(a, b); }},
+                      BinaryCase{"maximum", [](TapeD& t, Var a, Var b) { return t.maximum(a, b); }}),
+    [](const ::testing::TestParamInfo<BinaryCase>& i) { return std::string(i.param.name); });
+
+TEST(Tape, MatmulAndLinear) {
+  Rng rng(3);
+  Param<double> x = make("x", 6, 4, -1, 1, rng), w = make("w", 4, 3, -1, 1, rng);
+  Param<double> b = make("b", 1, 3, -1, 1, rng);
+  EXPECT_LT(gradient_error({&x, &w}, [&](TapeD& t) { return weigh(t, t.matmul(t.param(x), t.param(w))); }),
+            kTol);
+  EXPECT_LT(gradient_error({&x, &w, &b},
+                           [&](TapeD& t) { return weigh(t, t.linear(t.param(x), t.param(w), t.param(b))); }),
+            kTol);
+}
+
+TEST(Tape, PointwiseUsesTheGivenDerivative) {
+  Rng rng(4);
+  Param<double> x = make("x", 3, 3, 0.5, 2, rng);
+  // f(x) = x^3 given from outside, f'(x) = 3 x^2.
+  EXPECT_LT(gradient_error({&x},
+                           [&](TapeD& t) {
+                             Var v = t.param(x);
+                             const M& xv = t.value(v);
+                             return weigh(t, t.pointwise(v, xv.array().cube().matrix(),
+                                                         (3 * xv.array().square()).matrix()));
+                           }),
+            kTol);
+}
+
+TEST(Tape, DetachedBranchGetsNoGradient) {
+  Rng rng(5);
+  Param<double> x = make("x", 3, 4, -1, 1, rng), y = make("y", 3, 4, -1, 1, rng);
+  // loss = sum(w * tanh(x) * detach(y^2 + x)): x gets the gradient of the first factor only.
+  auto build = [&](TapeD& t) {
+    Var vx = t.param(x), vy = t.param(y);
+    return weigh(t, t.mul(t.tanh(vx), t.detach(t.add(t.square(vy), vx))));
+  };
+  x.zero_grad();
+  y.zero_grad();
+  TapeD t;
+  t.backward(build(t));
+  EXPECT_EQ(y.grad.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(x.grad.cwiseAbs().maxCoeff(), 0.0);
+  // The check on x perturbs the detached value too, so compare against a loss where the
+  // detached factor is a constant computed from the unperturbed x.
+  const M frozen = (y.value.array().square() + x.value.array()).matrix();
+  const double err = gradient_error({&x}, [&](TapeD& t2) {
+    return weigh(t2, t2.mul(t2.tanh(t2.param(x)), t2.input(frozen)));
+  });
+  EXPECT_LT(err, kTol);
+  const M analytic = x.grad;
+  x.zero_grad();
+  TapeD t3;
+  t3.backward(weigh(t3, t3.mul(t3.tanh(t3.param(x)), t3.input(frozen))));
+  EXPECT_LT((analytic - x.grad).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Tape, InputGradientsAndUnreachedNodes) {
+  TapeD t;
+  M x0 = M::Constant(2, 2, 3.0);
+  Var x = t.input(x0, /*requires_grad=*/true);
+  Var unused = t.input(x0, true);
+  t.backward(t.sum(t.square(x)));
+  EXPECT_DOUBLE_EQ(t.grad(x)(1, 0), 6.0);
+  EXPECT_EQ(t.grad(unused).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Tape, ShapeErrorsNameTheShapes) {
+  TapeD t;
+  Var a = t.fill(2, 3, 1.0), b = t.fill(4, 3, 1.0);
+  try {
+    t.matmul(a, b);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(2, 3) x (4, 3)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(t.add(a, b), std::invalid_argument);
+  EXPECT_THROW(t.slice_cols(a, 2, 2), std::invalid_argument);
+  EXPECT_THROW(t.backward(a), std::invalid_argument);
+}
+
+TEST(Tape, DigammaAndTrigammaKnownValues) {
+  const double euler = 0.57721566490153286;
+  EXPECT_NEAR(digamma(1.0), -euler, 1e-12);
+  EXPECT_NEAR(digamma(0.5), -euler - 2 * std::log(2.0), 1e-12);
+  EXPECT_NEAR(trigamma(1.0), M_PI * M_PI / 6, 1e-12);
+  EXPECT_NEAR(trigamma(0.5), M_PI * M_PI / 2, 1e-11);
+  EXPECT_NEAR(digamma(20.0) - digamma(19.0), 1 / 19.0, 1e-13);
+}
+
+TEST(Tape, ReusesNodesAfterClear) {
+  TapeD t;
+  for (int k = 0; k < 3; ++k) {
+    t.clear();
+    Var a = t.fill(2, 2, double(k));
+    EXPECT_EQ(t.scalar(t.sum(t.exp(a))), 4 * std::exp(double(k)));
+    EXPECT_EQ(t.size(), 3);
+  }
+}
+
+}  // namespace
+}  // namespace ocean::nn

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the project needs (only the missing ones, quietly) and builds
+# it in ./build (Release, -O3, -march=native). Idempotent: a second run only rebuilds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+required=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+          libbox2d-dev libbullet-dev)
+optional=(libmujoco-dev libqhull-dev)  # only for the MuJoCo comparison in the benchmarks
+
+missing() {
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+  done
+}
+
+need=$(missing "${required[@]}")
+want=$(missing "${optional[@]}")
+if [ -n "$need$want" ]; then
+  echo "setup: installing ${need//$'\n'/ } ${want//$'\n'/ }" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq >/dev/null
+  # shellcheck disable=SC2086
+  [ -z "$need" ] || apt-get install -y -qq --no-install-recommends $need >/dev/null
+  # shellcheck disable=SC2086
+  [ -z "$want" ] || apt-get install -y -qq --no-install-recommends $want >/dev/null ||
+    echo "setup: optional MuJoCo packages unavailable; benchmarks run without the comparison" >&2
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+if ! cmake --build build -j"$(nproc)" >build/build.log 2>&1; then
+  tail -n 60 build/build.log >&2
+  echo "setup: build failed (full log: build/build.log)" >&2
+  exit 1
+fi
+grep -E 'warning:' build/build.log >&2 || true
