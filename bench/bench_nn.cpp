@@ -69,7 +69,7 @@ void BM_RawProducts(benchmark::State& state) {
   std::vector<Mat> w, h, g, dw, dh;
   for (size_t i = 0; i < layers; ++i) {
     w.push_back(random_mat(kWidths[i], kWidths[i + 1], 10 + i));
-    h.push_back(random_mat(kRows, kWidths[i], 20 + i));  // layer inputs
+    h.push_back(random_mat(kRows, kWidths[i], 20 + i));      // layer inputs
     g.push_back(random_mat(kRows, kWidths[i + 1], 30 + i));  // output gradients
     dw.emplace_back(kWidths[i], kWidths[i + 1]);
     dh.emplace_back(kRows, kWidths[i]);
@@ -120,8 +120,18 @@ void BM_BareMatVec(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_MlpForwardBackward)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RawProducts)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MlpForwardBackward)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RawProducts)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MlpBatch1Forward)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BareMatVec)->Unit(benchmark::kMicrosecond);
 
@@ -131,8 +141,8 @@ class Recorder : public benchmark::ConsoleReporter {
   std::map<std::string, double> seconds;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs)
-      seconds[r.benchmark_name()] = r.GetAdjustedRealTime() /
-                                    benchmark::GetTimeUnitMultiplier(r.time_unit);
+      seconds[r.benchmark_name()] =
+          r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -148,17 +158,20 @@ int main(int argc, char** argv) {
   std::printf("\nSummary (same run)\n");
   for (int t : {1, 2}) {
     const std::string suffix = "/threads:" + std::to_string(t) + "/real_time";
-    const auto mlp = s.find("BM_MlpForwardBackward" + suffix), raw = s.find("BM_RawProducts" + suffix);
+    const auto mlp = s.find("BM_MlpForwardBackward" + suffix),
+               raw = s.find("BM_RawProducts" + suffix);
     if (mlp == s.end() || raw == s.end()) continue;
-    std::printf("  %d thread%s: MLP forward+backward %.1f GFLOP/s, bare products %.1f GFLOP/s: %.0f%% "
-                "of the limit (floor 70%%)\n",
-                t, t == 1 ? " " : "s", flops / mlp->second / 1e9, flops / raw->second / 1e9,
-                100.0 * raw->second / mlp->second);
+    std::printf(
+        "  %d thread%s: MLP forward+backward %.1f GFLOP/s, bare products %.1f GFLOP/s: %.0f%% "
+        "of the limit (floor 70%%)\n",
+        t, t == 1 ? " " : "s", flops / mlp->second / 1e9, flops / raw->second / 1e9,
+        100.0 * raw->second / mlp->second);
   }
   const auto fwd = s.find("BM_MlpBatch1Forward"), mv = s.find("BM_BareMatVec");
   if (fwd != s.end() && mv != s.end())
-    std::printf("  batch-1 forward %.2f us, bare matrix-vector products %.2f us: %.2fx (ceiling 1.5x)\n",
-                fwd->second * 1e6, mv->second * 1e6, fwd->second / mv->second);
+    std::printf(
+        "  batch-1 forward %.2f us, bare matrix-vector products %.2f us: %.2fx (ceiling 1.5x)\n",
+        fwd->second * 1e6, mv->second * 1e6, fwd->second / mv->second);
   benchmark::Shutdown();
   return 0;
 }

@@ -37,8 +37,8 @@ double gradient_error(const ParamList<double>& params, Build&& build, double eps
       v.data()[i] = x;
       const double numeric = (up - down) / (2 * eps);
       const double a = analytic[k].data()[i];
-      worst = std::max(worst, std::abs(a - numeric) /
-                                  std::max({1.0, std::abs(a), std::abs(numeric)}));
+      worst =
+          std::max(worst, std::abs(a - numeric) / std::max({1.0, std::abs(a), std::abs(numeric)}));
     }
   }
   return worst;

@@ -38,9 +38,9 @@ Mlp<T>::Mlp(const std::vector<int>& widths, Activation hidden, Rng& rng, const s
 }
 
 template <class T>
-Var Mlp<T>::forward(Tape<T>& tape, Var x) {
+Var Mlp<T>::forward(Tape<T>& tape, Var x, bool param_grad) {
   for (size_t i = 0; i < layers_.size(); ++i) {
-    x = layers_[i].forward(tape, x);
+    x = layers_[i].forward(tape, x, param_grad);
     if (i + 1 == layers_.size()) break;
     if (hidden_ == Activation::kRelu) x = tape.relu(x);
     if (hidden_ == Activation::kTanh) x = tape.tanh(x);
@@ -98,7 +98,8 @@ Var GruCell<T>::forward(Tape<T>& tape, Var x, Var h) {
   const Eigen::Index H = hidden();
   const Var gx = tape.linear(x, tape.param(wx_), tape.param(bx_));  // (B, 3H)
   const Var gh = tape.linear(h, tape.param(wh_), tape.param(bh_));  // (B, 3H)
-  const Var rz = tape.sigmoid(tape.add(tape.slice_cols(gx, 0, 2 * H), tape.slice_cols(gh, 0, 2 * H)));
+  const Var rz =
+      tape.sigmoid(tape.add(tape.slice_cols(gx, 0, 2 * H), tape.slice_cols(gh, 0, 2 * H)));
   const Var r = tape.slice_cols(rz, 0, H);
   const Var z = tape.slice_cols(rz, H, H);
   const Var n = tape.tanh(

@@ -25,7 +25,10 @@ struct Linear {
   Linear(int in, int out, bool last, Rng& rng, const std::string& name);
   int in() const { return static_cast<int>(w.value.rows()); }
   int out() const { return static_cast<int>(w.value.cols()); }
-  Var forward(Tape<T>& tape, Var x) { return tape.linear(x, tape.param(w), tape.param(b)); }
+  /// (B, in) -> (B, out); with `param_grad` false the weights are constants on the tape.
+  Var forward(Tape<T>& tape, Var x, bool param_grad = true) {
+    return tape.linear(x, tape.param(w, param_grad), tape.param(b, param_grad));
+  }
   void params(ParamList<T>& list) { list.insert(list.end(), {&w, &b}); }
 };
 
@@ -37,8 +40,9 @@ class Mlp {
   Mlp() = default;
   Mlp(const std::vector<int>& widths, Activation hidden, Rng& rng, const std::string& name);
 
-  /// (B, in) -> (B, out) on the tape.
-  Var forward(Tape<T>& tape, Var x);
+  /// (B, in) -> (B, out) on the tape; with `param_grad` false the weights are constants (no
+  /// weight gradients are computed, gradients still flow to x).
+  Var forward(Tape<T>& tape, Var x, bool param_grad = true);
   /// Inference without the tape: x (B, in) -> y (B, out), using buffers kept between calls.
   void infer(const Matrix<T>& x, Matrix<T>& y);
   /// Appends the parameters in layer order (weight, bias).

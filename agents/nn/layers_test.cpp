@@ -128,7 +128,8 @@ TEST(Init, SeededInitialisationIsBitIdentical) {
     ParamList<float> p = mlp.params();
     gru.params(p);
     std::vector<float> flat;
-    for (Param<float>* q : p) flat.insert(flat.end(), q->value.data(), q->value.data() + q->value.size());
+    for (Param<float>* q : p)
+      flat.insert(flat.end(), q->value.data(), q->value.data() + q->value.size());
     return flat;
   };
   const std::vector<float> a = build(42), b = build(42), c = build(43);

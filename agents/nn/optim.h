@@ -14,10 +14,10 @@ template <class T>
 class Adam {
  public:
   struct Options {
-    double lr = 3e-4;    // learning rate
-    double beta1 = 0.9;  // first-moment decay
+    double lr = 3e-4;      // learning rate
+    double beta1 = 0.9;    // first-moment decay
     double beta2 = 0.999;  // second-moment decay
-    double eps = 1e-8;   // added to the denominator
+    double eps = 1e-8;     // added to the denominator
   };
   Adam(ParamList<T> params, Options options);
   /// One update from the parameters' current gradients.
@@ -29,6 +29,8 @@ class Adam {
   /// The moment estimates, in parameter order (for checkpoints).
   std::vector<Matrix<T>>& first_moments() { return m_; }
   std::vector<Matrix<T>>& second_moments() { return v_; }
+  const std::vector<Matrix<T>>& first_moments() const { return m_; }
+  const std::vector<Matrix<T>>& second_moments() const { return v_; }
   void set_steps(int t) { t_ = t; }
   Options& options() { return options_; }
 

@@ -110,7 +110,9 @@ void set_num_threads(int n) {
   if (n != pool().size()) pool().resize(n);
 }
 
-int num_threads() { return pool().size(); }
+int num_threads() {
+  return pool().size();
+}
 
 template <class T>
 void gemm(Matrix<T>& c, const Matrix<T>& a, bool trans_a, const Matrix<T>& b, bool trans_b,

@@ -12,7 +12,9 @@ namespace {
 
 constexpr char kMagic[8] = {'O', 'C', 'E', 'A', 'N', 'N', 'N', '1'};
 
-void put_u32(std::ostream& out, uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); }
+void put_u32(std::ostream& out, uint32_t v) {
+  out.write(reinterpret_cast<const char*>(&v), 4);
+}
 
 bool get_u32(std::istream& in, uint32_t& v) {
   return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), 4));
@@ -52,7 +54,8 @@ void read_params(std::istream& in, const ParamList<T>& params, const std::string
                      std::to_string(params.size()));
   for (const Param<T>* p : params) {
     uint32_t len = 0, rows = 0, cols = 0, bytes = 0;
-    if (!get_u32(in, len) || len > (1u << 16)) fail(source, "truncated header before '" + p->name + "'");
+    if (!get_u32(in, len) || len > (1u << 16))
+      fail(source, "truncated header before '" + p->name + "'");
     std::string name(len, '\0');
     if (!in.read(name.data(), len) || !get_u32(in, rows) || !get_u32(in, cols) ||
         !get_u32(in, bytes))

@@ -27,18 +27,21 @@ std::string error_of(const std::string& path, const ParamList<float>& params) {
 
 TEST(Serialize, RoundTripIsExact) {
   Rng rng(1);
-  Mlp<float> a({4, 8, 2}, Activation::kRelu, rng, "net"), b({4, 8, 2}, Activation::kRelu, rng, "net");
+  Mlp<float> a({4, 8, 2}, Activation::kRelu, rng, "net"),
+      b({4, 8, 2}, Activation::kRelu, rng, "net");
   const std::string path = temp_path("roundtrip");
   save_params(path, a.params());
   load_params(path, b.params());
-  for (size_t i = 0; i < a.params().size(); ++i) EXPECT_EQ(a.params()[i]->value, b.params()[i]->value);
+  for (size_t i = 0; i < a.params().size(); ++i)
+    EXPECT_EQ(a.params()[i]->value, b.params()[i]->value);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   std::remove(path.c_str());
 }
 
 TEST(Serialize, TruncatedFileNamesTheParameterAndChangesNothing) {
   Rng rng(2);
-  Mlp<float> a({4, 8, 2}, Activation::kRelu, rng, "net"), b({4, 8, 2}, Activation::kRelu, rng, "net");
+  Mlp<float> a({4, 8, 2}, Activation::kRelu, rng, "net"),
+      b({4, 8, 2}, Activation::kRelu, rng, "net");
   const std::string path = temp_path("truncated");
   save_params(path, a.params());
   const auto full = std::filesystem::file_size(path);
@@ -48,7 +51,7 @@ TEST(Serialize, TruncatedFileNamesTheParameterAndChangesNothing) {
   EXPECT_NE(err.find("truncated"), std::string::npos) << err;
   EXPECT_NE(err.find("net.1.bias"), std::string::npos) << err;
   EXPECT_EQ(b.params()[0]->value, before);  // nothing partially loaded
-  std::filesystem::resize_file(path, 20);  // cut into the header
+  std::filesystem::resize_file(path, 20);   // cut into the header
   EXPECT_NE(error_of(path, b.params()).find("truncated header"), std::string::npos);
   std::remove(path.c_str());
 }
@@ -64,7 +67,8 @@ TEST(Serialize, MismatchedShapeOrNameIsAnError) {
   EXPECT_NE(shape_err.find("'net.0.weight' has shape (4, 8), expected (4, 9)"), std::string::npos)
       << shape_err;
   const std::string name_err = error_of(path, other.params());
-  EXPECT_NE(name_err.find("'net.0.weight' found where 'pi.0.weight'"), std::string::npos) << name_err;
+  EXPECT_NE(name_err.find("'net.0.weight' found where 'pi.0.weight'"), std::string::npos)
+      << name_err;
   std::ofstream(path) << "garbage";
   EXPECT_NE(error_of(path, a.params()).find("bad magic"), std::string::npos);
   EXPECT_NE(error_of(temp_path("missing"), a.params()).find("cannot open"), std::string::npos);

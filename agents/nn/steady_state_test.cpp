@@ -33,7 +33,9 @@ void* memalign(size_t align, size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   return __libc_memalign(align, n);
 }
-void* aligned_alloc(size_t align, size_t n) { return memalign(align, n); }
+void* aligned_alloc(size_t align, size_t n) {
+  return memalign(align, n);
+}
 int posix_memalign(void** out, size_t align, size_t n) {
   *out = memalign(align, n);
   return *out ? 0 : 12;  // ENOMEM

@@ -80,10 +80,10 @@ const typename Tape<T>::M& Tape<T>::value(Var v) const {
 }
 
 template <class T>
-Var Tape<T>::param(Param<T>& p) {
+Var Tape<T>::param(Param<T>& p, bool requires_grad) {
   Node& n = push(Op::kParam);
   n.param = &p;
-  n.requires_grad = true;
+  n.requires_grad = requires_grad;
   return Var{size_ - 1};
 }
 
@@ -146,29 +146,54 @@ Var Tape<T>::binary(Op op, Var a, Var b) {
   auto y = n.tmp.array();
   n.val.resize(rows, cols);  // assignments below go through array views, which do not resize
   switch (op) {
-    case Op::kAdd: n.val.array() = x + y; break;
-    case Op::kSub: n.val.array() = x - y; break;
-    case Op::kMul: n.val.array() = x * y; break;
-    case Op::kDiv: n.val.array() = x / y; break;
-    case Op::kMin: n.val.array() = x.min(y); break;
-    case Op::kMax: n.val.array() = x.max(y); break;
-    default: break;
+    case Op::kAdd:
+      n.val.array() = x + y;
+      break;
+    case Op::kSub:
+      n.val.array() = x - y;
+      break;
+    case Op::kMul:
+      n.val.array() = x * y;
+      break;
+    case Op::kDiv:
+      n.val.array() = x / y;
+      break;
+    case Op::kMin:
+      n.val.array() = x.min(y);
+      break;
+    case Op::kMax:
+      n.val.array() = x.max(y);
+      break;
+    default:
+      break;
   }
   return Var{size_ - 1};
 }
 
 template <class T>
-Var Tape<T>::add(Var a, Var b) { return binary(Op::kAdd, a, b); }
+Var Tape<T>::add(Var a, Var b) {
+  return binary(Op::kAdd, a, b);
+}
 template <class T>
-Var Tape<T>::sub(Var a, Var b) { return binary(Op::kSub, a, b); }
+Var Tape<T>::sub(Var a, Var b) {
+  return binary(Op::kSub, a, b);
+}
 template <class T>
-Var Tape<T>::mul(Var a, Var b) { return binary(Op::kMul, a, b); }
+Var Tape<T>::mul(Var a, Var b) {
+  return binary(Op::kMul, a, b);
+}
 template <class T>
-Var Tape<T>::div(Var a, Var b) { return binary(Op::kDiv, a, b); }
+Var Tape<T>::div(Var a, Var b) {
+  return binary(Op::kDiv, a, b);
+}
 template <class T>
-Var Tape<T>::minimum(Var a, Var b) { return binary(Op::kMin, a, b); }
+Var Tape<T>::minimum(Var a, Var b) {
+  return binary(Op::kMin, a, b);
+}
 template <class T>
-Var Tape<T>::maximum(Var a, Var b) { return binary(Op::kMax, a, b); }
+Var Tape<T>::maximum(Var a, Var b) {
+  return binary(Op::kMax, a, b);
+}
 
 template <class T>
 Var Tape<T>::affine(Var a, T scale, T shift) {
@@ -186,17 +211,31 @@ Var Tape<T>::unary(Op op, Var a) {
   n.val.resize(value(a).rows(), value(a).cols());
   auto y = n.val.array();
   switch (op) {
-    case Op::kRelu: y = x.max(T(0)); break;
-    case Op::kTanh: y = x.tanh(); break;
-    case Op::kSigmoid: y = T(1) / (T(1) + (-x).exp()); break;
-    case Op::kExp: y = x.exp(); break;
-    case Op::kLog: y = x.log(); break;
+    case Op::kRelu:
+      y = x.max(T(0));
+      break;
+    case Op::kTanh:
+      y = x.tanh();
+      break;
+    case Op::kSigmoid:
+      y = T(1) / (T(1) + (-x).exp());
+      break;
+    case Op::kExp:
+      y = x.exp();
+      break;
+    case Op::kLog:
+      y = x.log();
+      break;
     case Op::kSoftplus:
       y = x.max(T(0)) + (-x.abs()).exp().log1p();
       n.aux = (T(1) / (T(1) + (-x).exp())).matrix();
       break;
-    case Op::kSquare: y = x.square(); break;
-    case Op::kSqrt: y = x.sqrt(); break;
+    case Op::kSquare:
+      y = x.square();
+      break;
+    case Op::kSqrt:
+      y = x.sqrt();
+      break;
     case Op::kLgamma:
       n.aux.resize(x.rows(), x.cols());
       for (Eigen::Index i = 0; i < x.size(); ++i) {
@@ -211,31 +250,52 @@ Var Tape<T>::unary(Op op, Var a) {
         n.aux.data()[i] = static_cast<T>(trigamma(static_cast<double>(value(a).data()[i])));
       }
       break;
-    default: break;
+    default:
+      break;
   }
   return Var{size_ - 1};
 }
 
 template <class T>
-Var Tape<T>::relu(Var a) { return unary(Op::kRelu, a); }
+Var Tape<T>::relu(Var a) {
+  return unary(Op::kRelu, a);
+}
 template <class T>
-Var Tape<T>::tanh(Var a) { return unary(Op::kTanh, a); }
+Var Tape<T>::tanh(Var a) {
+  return unary(Op::kTanh, a);
+}
 template <class T>
-Var Tape<T>::sigmoid(Var a) { return unary(Op::kSigmoid, a); }
+Var Tape<T>::sigmoid(Var a) {
+  return unary(Op::kSigmoid, a);
+}
 template <class T>
-Var Tape<T>::exp(Var a) { return unary(Op::kExp, a); }
+Var Tape<T>::exp(Var a) {
+  return unary(Op::kExp, a);
+}
 template <class T>
-Var Tape<T>::log(Var a) { return unary(Op::kLog, a); }
+Var Tape<T>::log(Var a) {
+  return unary(Op::kLog, a);
+}
 template <class T>
-Var Tape<T>::softplus(Var a) { return unary(Op::kSoftplus, a); }
+Var Tape<T>::softplus(Var a) {
+  return unary(Op::kSoftplus, a);
+}
 template <class T>
-Var Tape<T>::square(Var a) { return unary(Op::kSquare, a); }
+Var Tape<T>::square(Var a) {
+  return unary(Op::kSquare, a);
+}
 template <class T>
-Var Tape<T>::sqrt(Var a) { return unary(Op::kSqrt, a); }
+Var Tape<T>::sqrt(Var a) {
+  return unary(Op::kSqrt, a);
+}
 template <class T>
-Var Tape<T>::lgamma(Var a) { return unary(Op::kLgamma, a); }
+Var Tape<T>::lgamma(Var a) {
+  return unary(Op::kLgamma, a);
+}
 template <class T>
-Var Tape<T>::digamma(Var a) { return unary(Op::kDigamma, a); }
+Var Tape<T>::digamma(Var a) {
+  return unary(Op::kDigamma, a);
+}
 
 template <class T>
 Var Tape<T>::clamp(Var a, T lo, T hi) {
@@ -249,8 +309,8 @@ Var Tape<T>::clamp(Var a, T lo, T hi) {
 template <class T>
 Var Tape<T>::pointwise(Var a, const M& value_, const M& derivative) {
   const M& va = value(a);
-  if (value_.rows() != va.rows() || value_.cols() != va.cols() ||
-      derivative.rows() != va.rows() || derivative.cols() != va.cols())
+  if (value_.rows() != va.rows() || value_.cols() != va.cols() || derivative.rows() != va.rows() ||
+      derivative.cols() != va.cols())
     throw std::invalid_argument("pointwise: value and derivative must have the operand's shape " +
                                 shape(va.rows(), va.cols()));
   Node& n = push(Op::kPointwise, a.id);
@@ -387,7 +447,8 @@ Var Tape<T>::repeat_rows(Var a, Eigen::Index times) {
   n.i0 = times;
   const M& x = value(a);
   n.val.resize(x.rows() * times, x.cols());
-  for (Eigen::Index r = 0; r < x.rows(); ++r) n.val.middleRows(r * times, times).rowwise() = x.row(r);
+  for (Eigen::Index r = 0; r < x.rows(); ++r)
+    n.val.middleRows(r * times, times).rowwise() = x.row(r);
   return Var{size_ - 1};
 }
 
@@ -430,7 +491,7 @@ void Tape<T>::backward_from(int out) {
   for (int i = 0; i <= out; ++i) {
     Node& n = nodes_[i];
     if (!n.requires_grad) continue;
-    if (!n.has_grad) {
+    if (!n.has_grad && (n.op == Op::kInput || n.op == Op::kParam)) {
       const M& v = value(Var{i});
       n.grad.setZero(v.rows(), v.cols());
     }
@@ -515,39 +576,79 @@ void Tape<T>::backprop(int i) {
       full.resize(g.rows(), g.cols());
       if (nodes_[n.a].requires_grad) {
         switch (n.op) {
-          case Op::kMul: full.array() = ga * y; break;
-          case Op::kDiv: full.array() = ga / y; break;
-          case Op::kMin: full.array() = (x <= y).select(ga, T(0)); break;
-          case Op::kMax: full.array() = (x >= y).select(ga, T(0)); break;
-          default: full = g; break;
+          case Op::kMul:
+            full.array() = ga * y;
+            break;
+          case Op::kDiv:
+            full.array() = ga / y;
+            break;
+          case Op::kMin:
+            full.array() = (x <= y).select(ga, T(0));
+            break;
+          case Op::kMax:
+            full.array() = (x >= y).select(ga, T(0));
+            break;
+          default:
+            full = g;
+            break;
         }
         acc_reduced(n.a, full);
       }
       if (nodes_[n.b].requires_grad) {
         switch (n.op) {
-          case Op::kSub: full = -g; break;
-          case Op::kMul: full.array() = ga * x; break;
-          case Op::kDiv: full.array() = -ga * n.val.array() / y; break;
-          case Op::kMin: full.array() = (x <= y).select(T(0), ga); break;
-          case Op::kMax: full.array() = (x >= y).select(T(0), ga); break;
-          default: full = g; break;
+          case Op::kSub:
+            full = -g;
+            break;
+          case Op::kMul:
+            full.array() = ga * x;
+            break;
+          case Op::kDiv:
+            full.array() = -ga * n.val.array() / y;
+            break;
+          case Op::kMin:
+            full.array() = (x <= y).select(T(0), ga);
+            break;
+          case Op::kMax:
+            full.array() = (x >= y).select(T(0), ga);
+            break;
+          default:
+            full = g;
+            break;
         }
         acc_reduced(n.b, full);
       }
       break;
     }
-    case Op::kAffine: acc(n.a, n.s0 * g); break;
-    case Op::kRelu: acc(n.a, (n.val.array() > T(0)).select(ga, T(0)).matrix()); break;
-    case Op::kTanh: acc(n.a, (ga * (T(1) - n.val.array().square())).matrix()); break;
-    case Op::kSigmoid: acc(n.a, (ga * n.val.array() * (T(1) - n.val.array())).matrix()); break;
-    case Op::kExp: acc(n.a, (ga * n.val.array()).matrix()); break;
-    case Op::kLog: acc(n.a, (ga / value(Var{n.a}).array()).matrix()); break;
+    case Op::kAffine:
+      acc(n.a, n.s0 * g);
+      break;
+    case Op::kRelu:
+      acc(n.a, (n.val.array() > T(0)).select(ga, T(0)).matrix());
+      break;
+    case Op::kTanh:
+      acc(n.a, (ga * (T(1) - n.val.array().square())).matrix());
+      break;
+    case Op::kSigmoid:
+      acc(n.a, (ga * n.val.array() * (T(1) - n.val.array())).matrix());
+      break;
+    case Op::kExp:
+      acc(n.a, (ga * n.val.array()).matrix());
+      break;
+    case Op::kLog:
+      acc(n.a, (ga / value(Var{n.a}).array()).matrix());
+      break;
     case Op::kSoftplus:
     case Op::kLgamma:
     case Op::kDigamma:
-    case Op::kPointwise: acc(n.a, (ga * n.aux.array()).matrix()); break;
-    case Op::kSquare: acc(n.a, (T(2) * ga * value(Var{n.a}).array()).matrix()); break;
-    case Op::kSqrt: acc(n.a, (T(0.5) * ga / n.val.array()).matrix()); break;
+    case Op::kPointwise:
+      acc(n.a, (ga * n.aux.array()).matrix());
+      break;
+    case Op::kSquare:
+      acc(n.a, (T(2) * ga * value(Var{n.a}).array()).matrix());
+      break;
+    case Op::kSqrt:
+      acc(n.a, (T(0.5) * ga / n.val.array()).matrix());
+      break;
     case Op::kClamp: {
       const auto x = value(Var{n.a}).array();
       acc(n.a, ((x >= n.s0) && (x <= n.s1)).select(ga, T(0)).matrix());

@@ -56,8 +56,10 @@ class Tape {
 
   // ---- leaves ----
   /// A parameter: its value is referenced (must outlive the recording); backward() adds the
-  /// gradient into p.grad (which it sizes to zeros first if empty).
-  Var param(Param<T>& p);
+  /// gradient into p.grad (set to the gradient if p.grad is empty). With `requires_grad` false
+  /// the parameter is a constant here (a target network, or a critic seen by the policy loss):
+  /// no gradient is computed for it.
+  Var param(Param<T>& p, bool requires_grad = true);
   /// A copy of `x`; gradient kept on the tape (see grad()) when `requires_grad`.
   Var input(const M& x, bool requires_grad = false);
   /// A (rows, cols) matrix filled with `value`, no gradient.
@@ -111,7 +113,9 @@ class Tape {
   // ---- shape ----
   /// Columns side by side; all parts have the same number of rows.
   Var concat(std::span<const Var> parts);
-  Var concat(std::initializer_list<Var> parts) { return concat(std::span(parts.begin(), parts.size())); }
+  Var concat(std::initializer_list<Var> parts) {
+    return concat(std::span(parts.begin(), parts.size()));
+  }
   /// Columns [start, start + count).
   Var slice_cols(Var a, Eigen::Index start, Eigen::Index count);
   /// Rows [start, start + count).
@@ -133,29 +137,58 @@ class Tape {
   void backward(Var loss);
   /// Back-propagates from any node with the given seed gradient (same shape as its value).
   void backward(Var out, const M& seed);
-  /// The gradient of a node after backward() (zeros of its shape if none reached it).
+  /// The gradient of a node after backward(); for a leaf that no gradient reached, zeros.
   const M& grad(Var v) const { return nodes_[v.id].grad; }
 
  private:
   enum class Op : uint8_t {
-    kParam, kInput, kMatmul, kLinear, kAdd, kSub, kMul, kDiv, kMin, kMax, kAffine,
-    kRelu, kTanh, kSigmoid, kExp, kLog, kSoftplus, kSquare, kSqrt, kClamp, kLgamma, kDigamma,
-    kPointwise, kSoftmax, kLogSoftmax, kSum, kMean, kConcat, kSliceCols, kSliceRows, kGather,
-    kRepeat, kDetach
+    kParam,
+    kInput,
+    kMatmul,
+    kLinear,
+    kAdd,
+    kSub,
+    kMul,
+    kDiv,
+    kMin,
+    kMax,
+    kAffine,
+    kRelu,
+    kTanh,
+    kSigmoid,
+    kExp,
+    kLog,
+    kSoftplus,
+    kSquare,
+    kSqrt,
+    kClamp,
+    kLgamma,
+    kDigamma,
+    kPointwise,
+    kSoftmax,
+    kLogSoftmax,
+    kSum,
+    kMean,
+    kConcat,
+    kSliceCols,
+    kSliceRows,
+    kGather,
+    kRepeat,
+    kDetach
   };
   struct Node {
     Op op = Op::kInput;
     bool requires_grad = false;
     int a = -1, b = -1, c = -1;  // operands
     Axis axis = Axis::kAll;
-    T s0 = 0, s1 = 0;            // scalar parameters (affine, clamp)
+    T s0 = 0, s1 = 0;             // scalar parameters (affine, clamp)
     Eigen::Index i0 = 0, i1 = 0;  // integer parameters (slices, repeats)
     Param<T>* param = nullptr;
-    M val;                        // value (unused for parameters and detached nodes)
+    M val;  // value (unused for parameters and detached nodes)
     M grad;
-    M aux, tmp, tmp2;             // saved for backward (derivatives, broadcasts) and scratch
-    bool has_grad = false;        // whether grad holds a contribution in this backward pass
-    std::vector<int> list;        // operands of concat; indices of gather
+    M aux, tmp, tmp2;       // saved for backward (derivatives, broadcasts) and scratch
+    bool has_grad = false;  // whether grad holds a contribution in this backward pass
+    std::vector<int> list;  // operands of concat; indices of gather
   };
 
   Node& push(Op op, int a = -1, int b = -1);

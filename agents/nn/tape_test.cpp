@@ -117,17 +117,20 @@ INSTANTIATE_TEST_SUITE_P(
                       BinaryCase{"mul", [](TapeD& t, Var a, Var b) { return t.mul(a, b); }},
                       BinaryCase{"div", [](TapeD& t, Var a, Var b) { return t.div(a, b); }},
                       BinaryCase{"minimum", [](TapeD& t, Var a, Var b) { return t.minimum(a, b); }},
-                      BinaryCase{"maximum", [](TapeD& t, Var a, Var b) { return t.maximum(a, b); }}),
+                      BinaryCase{"maximum",
+                                 [](TapeD& t, Var a, Var b) { return t.maximum(a, b); }}),
     [](const ::testing::TestParamInfo<BinaryCase>& i) { return std::string(i.param.name); });
 
 TEST(Tape, MatmulAndLinear) {
   Rng rng(3);
   Param<double> x = make("x", 6, 4, -1, 1, rng), w = make("w", 4, 3, -1, 1, rng);
   Param<double> b = make("b", 1, 3, -1, 1, rng);
-  EXPECT_LT(gradient_error({&x, &w}, [&](TapeD& t) { return weigh(t, t.matmul(t.param(x), t.param(w))); }),
+  EXPECT_LT(gradient_error({&x, &w},
+                           [&](TapeD& t) { return weigh(t, t.matmul(t.param(x), t.param(w))); }),
             kTol);
-  EXPECT_LT(gradient_error({&x, &w, &b},
-                           [&](TapeD& t) { return weigh(t, t.linear(t.param(x), t.param(w), t.param(b))); }),
+  EXPECT_LT(gradient_error(
+                {&x, &w, &b},
+                [&](TapeD& t) { return weigh(t, t.linear(t.param(x), t.param(w), t.param(b))); }),
             kTol);
 }
 
@@ -162,9 +165,8 @@ TEST(Tape, DetachedBranchGetsNoGradient) {
   // The check on x perturbs the detached value too, so compare against a loss where the
   // detached factor is a constant computed from the unperturbed x.
   const M frozen = (y.value.array().square() + x.value.array()).matrix();
-  const double err = gradient_error({&x}, [&](TapeD& t2) {
-    return weigh(t2, t2.mul(t2.tanh(t2.param(x)), t2.input(frozen)));
-  });
+  const double err = gradient_error(
+      {&x}, [&](TapeD& t2) { return weigh(t2, t2.mul(t2.tanh(t2.param(x)), t2.input(frozen))); });
   EXPECT_LT(err, kTol);
   const M analytic = x.grad;
   x.zero_grad();

@@ -1,0 +1,10 @@
+# bench_sim: env steps per second of the 2-D robots, and MuJoCo on the same cheetah when found.
+if(OCEAN_BUILD_BENCH)
+  find_package(Threads REQUIRED)
+  add_executable(bench_sim bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE ocean_sim2d benchmark::benchmark Threads::Threads)
+  if(mujoco_FOUND)
+    target_link_libraries(bench_sim PRIVATE mujoco::mujoco)
+    target_compile_definitions(bench_sim PRIVATE OCEAN_WITH_MUJOCO)
+  endif()
+endif()
