@@ -1,20 +1,28 @@
 // ocean: the project's command-line program. `ocean COMMAND ARGS...`; each command is one entry of
 // kCommands (name, usage, one-line help, function), so adding a command is adding a row.
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <string_view>
 
+#include "bench/config.h"
+#include "bench/micro.h"
+#include "bench/trainer.h"
 #include "sim/half_cheetah.h"
+#include "sim/humanoid.h"
 #include "sim/point_robot.h"
+#include "tasks/registry.h"
 
 namespace {
 
 // Exit codes: success, and a usage error (unknown command, robot or wrong arguments).
 constexpr int kOk = 0;
 constexpr int kUsageError = 2;
+constexpr int kRunError = 1;  // bad input file, bad config value, a failed run
 
 // A robot the program can describe: its name and its model description as JSON.
 struct Robot {
@@ -25,6 +33,7 @@ struct Robot {
 const Robot kRobots[] = {
     {"point-robot", [] { return ocean::sim::describe(ocean::sim::PointRobotModel{}); }},
     {"half-cheetah", [] { return ocean::sim::describe(ocean::sim::make_cheetah_model()); }},
+    {"humanoid", [] { return ocean::sim::describe(ocean::sim::make_humanoid_model()); }},
 };
 
 std::string robot_names() {
@@ -50,6 +59,154 @@ int describe_command(std::span<char*> args) {
   return kUsageError;
 }
 
+// Runs a command body, turning any exception into one line on stderr.
+int guarded(const char* command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ocean %s: %s\n", command, e.what());
+    return kRunError;
+  }
+}
+
+// ocean tasks: every registered task family with its dims, episode length and task counts.
+int tasks_command(std::span<char*> args) {
+  if (!args.empty()) {
+    std::fprintf(stderr, "ocean tasks: takes no arguments\n");
+    return kUsageError;
+  }
+  return guarded("tasks", [] {
+    std::printf("%s", ocean::tasks::format_task_table().c_str());
+    return kOk;
+  });
+}
+
+// Prints an evaluation: per test task its goal and the return of each successive trajectory
+// (PEARL's protocol: the score is the last trajectory's return).
+void print_evaluation(const ocean::bench::Evaluation& e, const ocean::tasks::TaskSet& set,
+                      int num_evals) {
+  const std::vector<double> by = e.by_trajectory();
+  std::printf(
+      "\nTest-task returns (deterministic policy; posterior from the task's own online "
+      "context after each trajectory)\n");
+  std::printf("%-6s %-22s", "task", "first goal");
+  for (size_t k = 0; k < by.size(); ++k) std::printf(" %9s", ("traj " + std::to_string(k)).c_str());
+  std::printf("\n");
+  for (size_t i = 0; i < e.returns.size(); ++i) {
+    const ocean::tasks::Task& task = set.test[i / size_t(num_evals)];
+    std::string goal;
+    for (double g : task.goals.front())
+      goal += (goal.empty() ? "" : ", ") + std::to_string(g).substr(0, 6);
+    std::printf("%-6zu %-22s", i / size_t(num_evals), ("(" + goal + ")").c_str());
+    for (double r : e.returns[i]) std::printf(" %9.3f", r);
+    std::printf("\n");
+  }
+  std::printf("%-29s", "mean");
+  for (double r : by) std::printf(" %9.3f", r);
+  std::printf("\nAverageReturn_all_test_tasks (last trajectory): %.3f\n", e.final_return());
+}
+
+int report(ocean::bench::Trainer& t) {
+  const ocean::bench::Evaluation e =
+      t.evaluate(t.task_set().test, uint64_t(t.config().seed) * 7919 + uint64_t(t.iteration()));
+  print_evaluation(e, t.task_set(), t.config().num_evals);
+  std::printf("run folder: %s\n", t.config().run_dir.c_str());
+  return kOk;
+}
+
+// ocean train CONFIG [key=value ...]: a new run from a JSON config with overrides.
+int train_command(std::span<char*> args) {
+  if (args.empty() || std::string_view(args[0]) == "--help") {
+    std::fprintf(args.empty() ? stderr : stdout,
+                 "usage: ocean train CONFIG.json [key=value ...]\nconfig keys:\n%s",
+                 ocean::bench::help().c_str());
+    return args.empty() ? kUsageError : kOk;
+  }
+  return guarded("train", [&] {
+    ocean::bench::Config c = ocean::bench::load_config(args[0]);
+    for (char* a : args.subspan(1)) ocean::bench::apply_override(c, a);
+    ocean::bench::validate(c);
+    ocean::bench::Trainer t(c);
+    t.run(std::cerr);
+    return report(t);
+  });
+}
+
+// ocean resume RUN_DIR: continues a run from its checkpoint.
+int resume_command(std::span<char*> args) {
+  if (args.size() != 1) {
+    std::fprintf(stderr, "usage: ocean resume RUN_DIR\n");
+    return kUsageError;
+  }
+  return guarded("resume", [&] {
+    std::unique_ptr<ocean::bench::Trainer> t = ocean::bench::Trainer::resume(args[0]);
+    t->run(std::cerr);
+    return report(*t);
+  });
+}
+
+// ocean eval CHECKPOINT: PEARL's evaluation of a checkpoint (file or run folder) on its test tasks.
+int eval_command(std::span<char*> args) {
+  if (args.size() != 1) {
+    std::fprintf(stderr, "usage: ocean eval CHECKPOINT (checkpoint.bin or its run folder)\n");
+    return kUsageError;
+  }
+  return guarded("eval", [&] { return report(*ocean::bench::Trainer::open(args[0])); });
+}
+
+// ocean bench update [--threads N] [--updates K] | ocean bench rollout [--steps N]
+int bench_command(std::span<char*> args) {
+  int threads = 1, updates = 10, steps = 20000;
+  for (size_t i = 1; i + 1 < args.size(); i += 2) {
+    const std::string_view flag = args[i];
+    const int value = std::atoi(args[i + 1]);
+    if (flag == "--threads")
+      threads = value;
+    else if (flag == "--updates")
+      updates = value;
+    else if (flag == "--steps")
+      steps = value;
+    else {
+      std::fprintf(stderr, "ocean bench: unknown flag '%s'\n", args[i]);
+      return kUsageError;
+    }
+  }
+  if (args.empty() || (args.size() % 2) == 0 || threads < 1 || updates < 1 || steps < 1) {
+    std::fprintf(stderr,
+                 "usage: ocean bench update [--threads N] [--updates K] | ocean bench "
+                 "rollout [--steps N]\n");
+    return kUsageError;
+  }
+  const std::string_view what = args[0];
+  if (what == "update") {
+    const ocean::bench::UpdateBench r = ocean::bench::bench_update(threads, updates);
+    std::printf(
+        "PEARL-sized update (meta-batch 16 x 256, context 100, obs 20, act 6, latent 5, "
+        "nets 300x3, encoder 200x3), %d thread%s:\n",
+        threads, threads == 1 ? "" : "s");
+    std::printf(
+        "  %.2f ms per update, %d products, %.2f GFLOP; %.1f GFLOP/s vs %.1f GFLOP/s for "
+        "the bare products: %.2f of the limit (floor 0.6)\n",
+        r.ms_per_update, r.products, r.gflop_per_update, r.gflops, r.raw_gflops, r.fraction);
+    nlohmann::json j = {{"ms_per_update", r.ms_per_update},
+                        {"gflops", r.gflops},
+                        {"raw_gflops", r.raw_gflops},
+                        {"fraction_of_raw", r.fraction},
+                        {"threads", threads}};
+    std::printf("%s\n", j.dump().c_str());
+    return kOk;
+  }
+  if (what == "rollout") {
+    const double sps = ocean::bench::bench_rollout(steps);
+    std::printf("agent + env rollout on cheetah-vel (PEARL's networks, 1 thread): %.0f steps/s\n",
+                sps);
+    std::printf("%s\n", nlohmann::json({{"rollout_steps_per_second", sps}}).dump().c_str());
+    return kOk;
+  }
+  std::fprintf(stderr, "ocean bench: unknown benchmark '%s' (update, rollout)\n", args[0]);
+  return kUsageError;
+}
+
 // A subcommand: its name, its arguments, what it does, and the function that runs it.
 struct Command {
   std::string_view name;
@@ -59,6 +216,13 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"tasks", "", "list every task family: dims, episode length, task counts", tasks_command},
+    {"train", "CONFIG [key=value ...]", "meta-train an agent (--help lists the keys)",
+     train_command},
+    {"resume", "RUN_DIR", "continue a run from its last checkpoint", resume_command},
+    {"eval", "CHECKPOINT", "evaluate a checkpoint on its test tasks", eval_command},
+    {"bench", "update|rollout [--threads N]", "time a PEARL-sized update or the rollout loop",
+     bench_command},
     {"describe", "ROBOT", "print a robot's model description as JSON", describe_command},
 };
 

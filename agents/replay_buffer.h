@@ -1,0 +1,79 @@
+#pragma once
+// Replay storage of one task: transitions kept in the order they were collected, grouped in
+// whole trajectories (the local encoder needs them in order), in a ring of fixed capacity that
+// drops the oldest trajectory when it is overwritten. Samples are written into caller-owned
+// matrices at a row offset, so a meta-batch is filled without allocation.
+
+#include <cstddef>
+#include <deque>
+#include <vector>
+
+#include "agents/binary_io.h"
+#include "agents/nn/rng.h"
+#include "agents/nn/tape.h"
+
+namespace ocean {
+
+/// A batch of transitions, one per row: obs (B, obs_dim), act (B, act_dim), reward (B, 1),
+/// next_obs (B, obs_dim), terminal (B, 1; 1 when the episode ended in a terminal state).
+struct TransitionBatch {
+  nn::Mat obs, act, reward, next_obs, terminal;
+  /// Sizes every matrix for `rows` rows (no allocation when the shape is unchanged).
+  void resize(int rows, int obs_dim, int act_dim);
+};
+
+class ReplayBuffer {
+ public:
+  /// Room for `capacity` transitions (allocated as it fills, never beyond capacity).
+  ReplayBuffer(int obs_dim, int act_dim, size_t capacity);
+
+  /// Appends one transition to the open trajectory; `end_of_trajectory` closes it.
+  void add(const float* obs, const float* act, float reward, const float* next_obs, bool terminal,
+           bool end_of_trajectory);
+  /// Forgets everything (keeps the memory).
+  void clear();
+
+  /// Transitions stored (at most the capacity).
+  size_t size() const { return size_; }
+  /// Closed trajectories whose first transition is still stored.
+  size_t num_trajectories() const { return trajectories_.size(); }
+  int obs_dim() const { return obs_dim_; }
+  int act_dim() const { return act_dim_; }
+
+  /// Writes `n` transitions drawn uniformly with replacement into rows [row, row + n) of out.
+  void sample(Rng& rng, int n, TransitionBatch& out, int row) const;
+  /// Writes `n` context rows [obs, act, reward] (plus next_obs when `with_next_obs`) drawn
+  /// uniformly with replacement into rows [row, row + n) of out, whose width must match.
+  void sample_context(Rng& rng, int n, bool with_next_obs, nn::Mat& out, int row) const;
+  /// Writes the most recent `n` transitions (oldest first) as context rows, for online
+  /// inference during rollouts; n <= size().
+  void recent_context(int n, bool with_next_obs, nn::Mat& out, int row) const;
+  /// Width of a context row.
+  int context_dim(bool with_next_obs) const {
+    return obs_dim_ + act_dim_ + 1 + (with_next_obs ? obs_dim_ : 0);
+  }
+
+  /// Start (ring index) and length of stored trajectory k, oldest first.
+  struct Span {
+    size_t start, length;
+  };
+  const std::deque<Span>& trajectories() const { return trajectories_; }
+  /// Copies transition at ring index i into row `row` of out.
+  void copy_transition(size_t i, TransitionBatch& out, int row) const;
+
+  /// Appends the whole buffer to a checkpoint / restores it (same dims and capacity).
+  void save(BinaryWriter& out) const;
+  void load(BinaryReader& in);
+
+ private:
+  void write_context(size_t i, bool with_next_obs, nn::Mat& out, int row) const;
+
+  int obs_dim_, act_dim_;
+  size_t capacity_;
+  size_t next_ = 0, size_ = 0;               // ring write position and fill
+  size_t open_start_ = 0, open_length_ = 0;  // the trajectory being written
+  std::vector<float> obs_, act_, reward_, next_obs_, terminal_;
+  std::deque<Span> trajectories_;
+};
+
+}  // namespace ocean

@@ -1,0 +1,226 @@
+#include "bench/config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <variant>
+
+namespace ocean::bench {
+namespace {
+
+using Json = nlohmann::json;
+using Ref = std::variant<int*, double*, bool*, std::string*, Json*>;
+
+struct Field {
+  const char* name;
+  Ref ref;
+  const char* help;
+};
+
+// The single list of fields: serialisation, overrides and help are all derived from it.
+std::vector<Field> fields(Config& c) {
+  return {
+      {"task", &c.task, "registered task family (see `ocean tasks`)"},
+      {"task_params", &c.task_params, "the family's parameters (JSON object)"},
+      {"seed", &c.seed, "seeds task sets, networks, sampling"},
+      {"agent", &c.agent, "pearl | stochastic-pearl"},
+      {"critic", &c.critic, "v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)"},
+      {"latent", &c.latent, "global latent space: list of {family, groups, dim}"},
+      {"product", &c.product, "product of experts: plain (PEARL) | weighted (OCEAN)"},
+      {"net_size", &c.net_size, "width of policy and critic hidden layers"},
+      {"net_depth", &c.net_depth, "hidden layers of policy and critics"},
+      {"encoder_size", &c.encoder_size, "width of the context encoder's hidden layers"},
+      {"encoder_depth", &c.encoder_depth, "hidden layers of the context encoder"},
+      {"use_next_obs_in_context", &c.use_next_obs_in_context, "context rows [s, a, r, s']"},
+      {"lr", &c.lr, "Adam learning rate of every network"},
+      {"gamma", &c.gamma, "discount"},
+      {"tau", &c.tau, "Polyak rate of the target networks"},
+      {"reward_scale", &c.reward_scale, "multiplies rewards in the critic target"},
+      {"kl_lambda", &c.kl_lambda, "weight of the KL of the latent posterior"},
+      {"policy_mean_reg", &c.policy_mean_reg, "weight of mean(mu^2) in the policy loss"},
+      {"policy_std_reg", &c.policy_std_reg, "weight of mean(log sigma^2) in the policy loss"},
+      {"max_grad_norm", &c.max_grad_norm, "clip each network's gradient norm (0: off)"},
+      {"num_iterations", &c.num_iterations, "meta-training iterations"},
+      {"num_initial_steps", &c.num_initial_steps, "steps per train task before training"},
+      {"num_tasks_sample", &c.num_tasks_sample, "tasks collected per iteration"},
+      {"num_steps_prior", &c.num_steps_prior, "steps with z from the prior"},
+      {"num_steps_posterior", &c.num_steps_posterior, "posterior steps into both buffers"},
+      {"num_extra_rl_steps_posterior", &c.num_extra_rl_steps_posterior,
+       "posterior steps into the RL buffer only"},
+      {"num_train_steps_per_itr", &c.num_train_steps_per_itr, "gradient steps per iteration"},
+      {"meta_batch", &c.meta_batch, "tasks per gradient step"},
+      {"batch_size", &c.batch_size, "RL transitions per task per gradient step"},
+      {"embedding_batch_size", &c.embedding_batch_size, "context transitions per task"},
+      {"max_path_length", &c.max_path_length, "trajectory cap (0: the task's episode length)"},
+      {"sample_tasks_with_replacement", &c.sample_tasks_with_replacement,
+       "PEARL: true; OCEAN: false"},
+      {"replay_buffer_size", &c.replay_buffer_size, "transitions kept per task"},
+      {"num_evals", &c.num_evals, "evaluation runs per task"},
+      {"num_steps_per_eval", &c.num_steps_per_eval, "steps per evaluation run"},
+      {"num_exp_traj_eval", &c.num_exp_traj_eval, "trajectories before the posterior is used"},
+      {"num_eval_train_tasks", &c.num_eval_train_tasks, "train tasks evaluated per iteration"},
+      {"eval_every", &c.eval_every, "evaluate every N iterations"},
+      {"threads", &c.threads, "threads for matrix products"},
+      {"checkpoint_every", &c.checkpoint_every, "iterations between checkpoints (0: at the end)"},
+      {"run_dir", &c.run_dir, "where config, tasks, metrics, checkpoints go"},
+  };
+}
+
+Field* find(std::vector<Field>& fs, const std::string& key) {
+  for (Field& f : fs)
+    if (key == f.name) return &f;
+  return nullptr;
+}
+
+[[noreturn]] void unknown(const std::string& key) {
+  throw std::invalid_argument("unknown config key '" + key + "' (see `ocean train --help`)");
+}
+
+void assign(Field& f, const Json& v) {
+  const std::string key = f.name;
+  auto bad = [&](const char* type) {
+    throw std::invalid_argument("config key '" + key + "': expected " + type + ", got " + v.dump());
+  };
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, int>) {
+          if (!v.is_number_integer()) bad("an integer");
+          const auto x = v.get<int64_t>();
+          if (x < INT32_MIN || x > INT32_MAX) bad("a 32-bit integer");
+          *p = static_cast<int>(x);
+        } else if constexpr (std::is_same_v<T, double>) {
+          if (!v.is_number()) bad("a number");
+          *p = v.get<double>();
+        } else if constexpr (std::is_same_v<T, bool>) {
+          if (!v.is_boolean()) bad("true or false");
+          *p = v.get<bool>();
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          if (!v.is_string()) bad("a string");
+          *p = v.get<std::string>();
+        } else {
+          *p = v;
+        }
+      },
+      f.ref);
+}
+
+Json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open config");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw std::invalid_argument(path + ": invalid JSON: " + e.what());
+  }
+}
+
+}  // namespace
+
+Json to_json(const Config& config) {
+  Config copy = config;
+  Json j = Json::object();
+  for (Field& f : fields(copy)) std::visit([&](auto* p) { j[f.name] = *p; }, f.ref);
+  return j;
+}
+
+void apply_json(Config& config, const Json& j) {
+  if (!j.is_object()) throw std::invalid_argument("config: expected a JSON object");
+  std::vector<Field> fs = fields(config);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "extends") continue;
+    Field* f = find(fs, it.key());
+    if (!f) unknown(it.key());
+    assign(*f, it.value());
+  }
+}
+
+void apply_override(Config& config, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("override '" + assignment + "': expected key=value");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  std::vector<Field> fs = fields(config);
+  Field* f = find(fs, key);
+  if (!f) unknown(key);
+  Json v;
+  if (std::holds_alternative<std::string*>(f->ref)) {
+    v = text;
+  } else {
+    try {
+      v = Json::parse(text);
+    } catch (const Json::parse_error&) {
+      throw std::invalid_argument("config key '" + key + "': cannot parse value '" + text + "'");
+    }
+  }
+  assign(*f, v);
+}
+
+void validate(const Config& c) {
+  auto require = [](bool ok, const char* key, const std::string& why) {
+    if (!ok) throw std::invalid_argument(std::string("config key '") + key + "': " + why);
+  };
+  require(c.agent == "pearl" || c.agent == "stochastic-pearl", "agent",
+          "unknown agent '" + c.agent + "' (expected pearl, stochastic-pearl)");
+  require(c.critic == "v" || c.critic == "twin_q", "critic",
+          "unknown critic '" + c.critic + "' (expected v, twin_q)");
+  require(c.product == "plain" || c.product == "weighted", "product",
+          "unknown product '" + c.product + "' (expected plain, weighted)");
+  require(c.task_params.is_object(), "task_params", "must be a JSON object");
+  require(c.latent.is_array(), "latent", "must be a JSON list of blocks");
+  require(c.net_size > 0 && c.net_depth > 0, "net_size", "networks need positive sizes");
+  require(c.encoder_size > 0 && c.encoder_depth > 0, "encoder_size", "needs positive sizes");
+  require(c.lr > 0, "lr", "must be positive");
+  require(c.gamma >= 0 && c.gamma <= 1, "gamma", "must lie in [0, 1]");
+  require(c.tau > 0 && c.tau <= 1, "tau", "must lie in (0, 1]");
+  require(c.kl_lambda >= 0, "kl_lambda", "must be non-negative");
+  require(c.max_grad_norm >= 0, "max_grad_norm", "must be non-negative");
+  require(c.num_iterations >= 0, "num_iterations", "must be non-negative");
+  require(c.num_initial_steps >= 0 && c.num_steps_prior >= 0 && c.num_steps_posterior >= 0 &&
+              c.num_extra_rl_steps_posterior >= 0,
+          "num_steps_prior", "step counts must be non-negative");
+  require(c.num_tasks_sample >= 0, "num_tasks_sample", "must be non-negative");
+  require(c.meta_batch > 0, "meta_batch", "must be positive");
+  require(c.batch_size > 0, "batch_size", "must be positive");
+  require(c.embedding_batch_size > 0, "embedding_batch_size", "must be positive");
+  require(c.max_path_length >= 0, "max_path_length", "must be non-negative");
+  require(c.replay_buffer_size > 0, "replay_buffer_size", "must be positive");
+  require(c.num_evals >= 0 && c.num_steps_per_eval >= 0, "num_evals", "must be non-negative");
+  require(c.num_exp_traj_eval >= 0, "num_exp_traj_eval", "must be non-negative");
+  require(c.num_eval_train_tasks >= 0, "num_eval_train_tasks", "must be non-negative");
+  require(c.eval_every > 0, "eval_every", "must be positive");
+  require(c.threads >= 1 && c.threads <= 64, "threads", "must lie in [1, 64]");
+  require(c.checkpoint_every >= 0, "checkpoint_every", "must be non-negative");
+  require(!c.run_dir.empty(), "run_dir", "must not be empty");
+}
+
+std::string help() {
+  Config c;
+  std::ostringstream out;
+  for (Field& f : fields(c)) {
+    std::string def;
+    std::visit([&](auto* p) { def = Json(*p).dump(); }, f.ref);
+    out << "  " << f.name << " = " << def << "\n      " << f.help << "\n";
+  }
+  return out.str();
+}
+
+Config load_config(const std::string& path) {
+  Config c;
+  const Json j = read_json_file(path);
+  if (j.is_object() && j.contains("extends")) {
+    if (!j["extends"].is_string())
+      throw std::invalid_argument(path + ": 'extends' must name a preset file");
+    const auto base = std::filesystem::path(path).parent_path() / j["extends"].get<std::string>();
+    c = load_config(base.string());
+  }
+  try {
+    apply_json(c, j);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  return c;
+}
+
+}  // namespace ocean::bench

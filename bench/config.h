@@ -1,0 +1,82 @@
+#pragma once
+// Experiment configuration: one plain struct with a default and a one-line help per field
+// (REFERENCE.md section 7: PEARL's defaults, OCEAN's where they differ). Loads from and saves to
+// JSON; `key=value` overrides from the command line; an unknown key or a value of the wrong type
+// is an error (std::invalid_argument) naming the key.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ocean::bench {
+
+struct Config {
+  // ---- task ----
+  std::string task = "point-robot-dirichlet";  // registered task family (see `ocean tasks`)
+  nlohmann::json task_params = nlohmann::json::object();  // the family's parameters
+  int seed = 0;                                           // seeds task sets, networks, sampling
+
+  // ---- agent ----
+  std::string agent = "pearl";  // pearl | stochastic-pearl
+  std::string critic = "v";     // v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)
+  nlohmann::json latent = nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":5}])");
+  std::string product = "plain";         // product of experts: plain (PEARL) | weighted (OCEAN)
+  int net_size = 300;                    // width of policy and critic hidden layers
+  int net_depth = 3;                     // hidden layers of policy and critics
+  int encoder_size = 200;                // width of the context encoder's hidden layers
+  int encoder_depth = 3;                 // hidden layers of the context encoder
+  bool use_next_obs_in_context = false;  // context rows [s, a, r, s'] instead of [s, a, r]
+
+  // ---- SAC ----
+  double lr = 3e-4;               // Adam learning rate of every network
+  double gamma = 0.99;            // discount
+  double tau = 0.005;             // Polyak rate of the target networks
+  double reward_scale = 5.0;      // multiplies rewards in the critic target (v critic)
+  double kl_lambda = 0.1;         // weight of the KL of the latent posterior
+  double policy_mean_reg = 1e-3;  // weight of mean(mu^2) in the policy loss (v critic)
+  double policy_std_reg = 1e-3;   // weight of mean(log sigma^2) in the policy loss (v critic)
+  double max_grad_norm = 0.0;     // clip each network's gradient norm (0: off)
+
+  // ---- meta-training loop (PEARL Alg. 1) ----
+  int num_iterations = 500;                // meta-training iterations
+  int num_initial_steps = 2000;            // steps per train task before training, prior z
+  int num_tasks_sample = 5;                // tasks collected per iteration
+  int num_steps_prior = 400;               // steps with z from the prior
+  int num_steps_posterior = 0;             // steps with the posterior, into both buffers
+  int num_extra_rl_steps_posterior = 600;  // steps with the posterior, RL buffer only
+  int num_train_steps_per_itr = 2000;      // gradient steps per iteration
+  int meta_batch = 16;                     // tasks per gradient step
+  int batch_size = 256;                    // RL transitions per task per gradient step
+  int embedding_batch_size = 64;           // context transitions per task per gradient step
+  int max_path_length = 200;               // trajectory length cap (0: the task's episode length)
+  bool sample_tasks_with_replacement = true;  // PEARL: with; OCEAN: without
+  int replay_buffer_size = 1000000;           // transitions kept per task
+
+  // ---- evaluation (PEARL's protocol) ----
+  int num_evals = 1;             // evaluation runs per task
+  int num_steps_per_eval = 600;  // steps per evaluation run (several trajectories)
+  int num_exp_traj_eval = 1;     // trajectories before the posterior is used
+  int num_eval_train_tasks = 5;  // train tasks evaluated per iteration (0: none)
+  int eval_every = 1;            // evaluate every N iterations
+
+  // ---- infrastructure ----
+  int threads = 1;                       // threads for matrix products (1 or 2 here)
+  int checkpoint_every = 10;             // iterations between checkpoints (0: only at the end)
+  std::string run_dir = "runs/default";  // where config, tasks, metrics, checkpoints go
+};
+
+/// Every field as JSON.
+nlohmann::json to_json(const Config& config);
+/// Overwrites the fields present in `j`; an unknown key or wrong type throws, naming the key.
+void apply_json(Config& config, const nlohmann::json& j);
+/// Applies one `key=value` override; the value is parsed as the field's type (JSON for
+/// task_params and latent). Throws std::invalid_argument naming the key on any problem.
+void apply_override(Config& config, const std::string& assignment);
+/// Checks values (ranges, enumerations); throws std::invalid_argument naming the field.
+void validate(const Config& config);
+/// One line per field: name, default, help.
+std::string help();
+/// Loads a JSON config file (plus `extends`: a preset file it starts from, relative to it).
+Config load_config(const std::string& path);
+
+}  // namespace ocean::bench

@@ -1,0 +1,36 @@
+#pragma once
+// Per-iteration metrics of a run: metrics.csv and metrics.jsonl hold only what a seed
+// determines (returns, losses, KL, counts), so a resumed run's files equal an uninterrupted
+// run's byte for byte; timing.csv holds wall-clock figures (time split, steps/s), which don't.
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace ocean::bench {
+
+/// One row: metric name -> value, in name order.
+using Row = std::map<std::string, double>;
+
+class MetricsLog {
+ public:
+  /// Writes into `dir` (which must exist).
+  explicit MetricsLog(std::string dir) : dir_(std::move(dir)) {}
+
+  /// Appends a row of deterministic metrics and one of timings; rewrites the files atomically.
+  void append(const Row& metrics, const Row& timing);
+  /// Replaces the history (on resume), rewriting the files.
+  void restore(std::vector<Row> metrics, std::vector<Row> timing);
+  const std::vector<Row>& metrics() const { return metrics_; }
+  const std::vector<Row>& timing() const { return timing_; }
+
+ private:
+  void write() const;
+  std::string dir_;
+  std::vector<Row> metrics_, timing_;
+};
+
+/// Formats a value for CSV: shortest exact form for doubles ("%.17g"), integers as integers.
+std::string format_value(double v);
+
+}  // namespace ocean::bench

@@ -1,0 +1,354 @@
+#include "bench/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "agents/nn/parallel.h"
+#include "agents/nn/serialize.h"
+#include "bench/agent_factory.h"
+#include "tasks/registry.h"
+
+namespace ocean::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr char kCheckpointMagic[] = "OCEANCKPT1";
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  nn::write_file_atomic(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+}
+
+void put_rng(BinaryWriter& w, const Rng& rng) {
+  w.put(rng.state());
+}
+void get_rng(BinaryReader& r, Rng& rng) {
+  rng.set_state(r.get<Rng::State>("generator state"));
+}
+
+std::string format_duration(double s) {
+  std::ostringstream out;
+  if (s >= 3600) out << int(s / 3600) << "h";
+  if (s >= 60) out << int(std::fmod(s, 3600) / 60) << "m";
+  out << int(std::fmod(s, 60)) << "s";
+  return out.str();
+}
+
+}  // namespace
+
+double Evaluation::final_return() const {
+  double sum = 0;
+  for (const auto& r : returns) sum += r.back();
+  return returns.empty() ? 0.0 : sum / double(returns.size());
+}
+
+std::vector<double> Evaluation::by_trajectory() const {
+  std::vector<double> sum, count;
+  for (const auto& r : returns)
+    for (size_t k = 0; k < r.size(); ++k) {
+      if (k >= sum.size()) sum.resize(k + 1), count.resize(k + 1);
+      sum[k] += r[k];
+      count[k] += 1;
+    }
+  for (size_t k = 0; k < sum.size(); ++k) sum[k] /= count[k];
+  return sum;
+}
+
+Trainer::Trainer(Config config) : Trainer(std::move(config), true) {}
+
+Trainer::~Trainer() = default;
+
+Trainer::Trainer(Config config, bool fresh)
+    : config_(std::move(config)),
+      rng_tasks_(uint64_t(config_.seed) * 4 + 1),
+      rng_act_(uint64_t(config_.seed) * 4 + 2),
+      rng_batch_(uint64_t(config_.seed) * 4 + 3),
+      rng_train_(uint64_t(config_.seed) * 4 + 4) {
+  validate(config_);
+  nn::set_num_threads(config_.threads);
+  family_ = tasks::make_family(config_.task, config_.task_params);
+  task_set_ = family_->sample_tasks(uint64_t(config_.seed));
+  const tasks::EnvDims dims = family_->dims();
+  max_path_ = config_.max_path_length > 0 ? std::min(config_.max_path_length, dims.max_steps)
+                                          : dims.max_steps;
+  for (const tasks::Task& t : task_set_.train) {
+    train_envs_.push_back(family_->make_env(t));
+    rl_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
+    enc_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
+  }
+  Rng init(uint64_t(config_.seed) * 4);
+  agent_ = make_agent(config_, dims.obs_dim, dims.act_dim, init);
+  obs_.resize(dims.obs_dim);
+  next_obs_.resize(dims.obs_dim);
+  act_.resize(dims.act_dim);
+  batch_.tasks = config_.meta_batch;
+  batch_.context_rows = config_.embedding_batch_size;
+  batch_.rl_rows = config_.batch_size;
+  batch_.context.resize(batch_.tasks * batch_.context_rows, agent_->context_dim());
+  batch_.rl.resize(batch_.tasks * batch_.rl_rows, dims.obs_dim, dims.act_dim);
+
+  std::filesystem::create_directories(config_.run_dir);
+  log_ = std::make_unique<MetricsLog>(config_.run_dir);
+  if (fresh) {
+    write_json(config_.run_dir + "/config.json", to_json(config_));
+    nlohmann::json tasks_json;
+    to_json(tasks_json, task_set_);
+    write_json(config_.run_dir + "/tasks.json", tasks_json);
+  }
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir) {
+  std::unique_ptr<Trainer> t = open(run_dir);
+  return t;
+}
+
+std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
+  namespace fs = std::filesystem;
+  const fs::path p(checkpoint);
+  const fs::path dir = fs::is_directory(p) ? p : p.parent_path();
+  const fs::path ckpt = fs::is_directory(p) ? p / "checkpoint.bin" : p;
+  Config c = load_config((dir / "config.json").string());
+  c.run_dir = dir.string();
+  std::unique_ptr<Trainer> t(new Trainer(c, false));
+  t->load_checkpoint(ckpt.string());
+  return t;
+}
+
+Trainer::Rollout Trainer::rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
+                                  ReplayBuffer* enc) {
+  Rollout r;
+  env.reset(next_env_seed(), obs_.data());
+  agent_->start_trajectory(rng);
+  for (int t = 0; t < max_path_; ++t) {
+    agent_->act(obs_.data(), deterministic, rng, act_.data());
+    const tasks::StepResult s = env.step(act_.data(), next_obs_.data());
+    const bool last = s.terminated || s.truncated || t + 1 == max_path_;
+    agent_->observe(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, rng);
+    if (rl) rl->add(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, last);
+    if (enc) enc->add(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, last);
+    r.ret += s.reward;
+    ++r.steps;
+    std::swap(obs_, next_obs_);
+    if (last) break;
+  }
+  return r;
+}
+
+// PEARL's collect_data: from the prior, whole trajectories until `steps` are collected; with
+// `update_posterior` the posterior is re-inferred after each trajectory from a context batch of
+// the task's encoder buffer.
+void Trainer::collect(int task, int steps, bool update_posterior, bool add_to_enc) {
+  agent_->reset_belief();
+  nn::Mat context(config_.embedding_batch_size, agent_->context_dim());
+  for (int n = 0; n < steps;) {
+    const Rollout r = rollout(*train_envs_[task], false, rng_act_, &rl_[task],
+                              add_to_enc ? &enc_[task] : nullptr);
+    n += r.steps;
+    env_steps_ += r.steps;
+    if (update_posterior && enc_[task].size() > 0) {
+      enc_[task].sample_context(rng_batch_, config_.embedding_batch_size,
+                                config_.use_next_obs_in_context, context, 0);
+      agent_->infer_posterior(context);
+    }
+  }
+}
+
+Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed) {
+  Rng rng(seed);
+  Evaluation e;
+  std::unique_ptr<tasks::Env> env;
+  for (const tasks::Task& task : tasks) {
+    if (!env)
+      env = family_->make_env(task);
+    else
+      env->set_task(task);
+    for (int run = 0; run < config_.num_evals; ++run) {
+      std::vector<double> returns;
+      agent_->reset_belief();
+      for (int n = 0; n < config_.num_steps_per_eval;) {
+        const Rollout r = rollout(*env, true, rng, nullptr, nullptr);
+        n += r.steps;
+        returns.push_back(r.ret);
+        if (int(returns.size()) >= config_.num_exp_traj_eval)
+          agent_->infer_posterior_from_online_context();
+      }
+      e.returns.push_back(std::move(returns));
+    }
+  }
+  return e;
+}
+
+void Trainer::train_step(Row& sums) {
+  const int T = config_.meta_batch, n = batch_.context_rows, B = batch_.rl_rows;
+  const int num_train = int(task_set_.train.size());
+  for (int k = 0; k < T; ++k) {
+    const int task = int(rng_batch_.below(uint64_t(num_train)));  // PEARL: with replacement
+    enc_[task].sample_context(rng_batch_, n, config_.use_next_obs_in_context, batch_.context,
+                              k * n);
+    rl_[task].sample(rng_batch_, B, batch_.rl, k * B);
+  }
+  const TrainStats stats = agent_->train(batch_, rng_train_);
+  for (const auto& [k, v] : stats) sums[k] += v;
+  ++train_steps_;
+}
+
+void Trainer::run(std::ostream& progress, int stop_after) {
+  const int num_train = int(task_set_.train.size());
+  const int last = stop_after >= 0 ? std::min(config_.num_iterations, iteration_ + stop_after)
+                                   : config_.num_iterations;
+  const auto run_start = Clock::now();
+  const int first = iteration_;
+  while (iteration_ < last) {
+    Row metrics, timing;
+    const auto t0 = Clock::now();
+    const long steps_before = env_steps_;
+    if (iteration_ == 0)  // PEARL: every train task collects from the prior first
+      for (int task = 0; task < num_train; ++task)
+        collect(task, config_.num_initial_steps, false, true);
+    for (int i = 0; i < config_.num_tasks_sample; ++i) {
+      int task;
+      if (config_.sample_tasks_with_replacement) {
+        task = int(rng_tasks_.below(uint64_t(num_train)));
+      } else {  // OCEAN: without replacement, a fresh shuffled pass when one runs out
+        if (task_order_.empty()) {
+          for (int k = num_train - 1; k >= 0; --k) task_order_.push_back(k);
+          for (int k = num_train - 1; k > 0; --k)
+            std::swap(task_order_[k], task_order_[rng_tasks_.below(uint64_t(k + 1))]);
+        }
+        task = task_order_.back();
+        task_order_.pop_back();
+      }
+      enc_[task].clear();
+      if (config_.num_steps_prior > 0) collect(task, config_.num_steps_prior, false, true);
+      if (config_.num_steps_posterior > 0) collect(task, config_.num_steps_posterior, true, true);
+      if (config_.num_extra_rl_steps_posterior > 0)
+        collect(task, config_.num_extra_rl_steps_posterior, true, false);
+    }
+    const double sample_s = seconds_since(t0);
+
+    const auto t1 = Clock::now();
+    Row sums;
+    try {
+      for (int s = 0; s < config_.num_train_steps_per_itr; ++s) train_step(sums);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("iteration " + std::to_string(iteration_) + ", train step " +
+                               std::to_string(train_steps_) + ": " + e.what() +
+                               "; the run stopped, its last checkpoint is intact");
+    }
+    const double train_s = seconds_since(t1);
+    for (const auto& [k, v] : sums) metrics[k] = v / std::max(1, config_.num_train_steps_per_itr);
+
+    const auto t2 = Clock::now();
+    ++iteration_;
+    metrics["iteration"] = iteration_;
+    metrics["env_steps"] = double(env_steps_);
+    metrics["train_steps"] = double(train_steps_);
+    if (iteration_ % config_.eval_every == 0 || iteration_ == config_.num_iterations) {
+      const uint64_t seed = uint64_t(config_.seed) * 7919 + uint64_t(iteration_);
+      const Evaluation test = evaluate(task_set_.test, seed);
+      metrics["test_return"] = test.final_return();
+      const std::vector<double> by = test.by_trajectory();
+      for (size_t k = 0; k < by.size(); ++k)
+        metrics["test_return_traj" + std::to_string(k)] = by[k];
+      if (config_.num_eval_train_tasks > 0) {
+        const size_t n =
+            std::min<size_t>(size_t(config_.num_eval_train_tasks), task_set_.train.size());
+        const std::vector<tasks::Task> subset(task_set_.train.begin(),
+                                              task_set_.train.begin() + long(n));
+        metrics["train_return"] = evaluate(subset, seed + 1).final_return();
+      }
+    }
+    const double eval_s = seconds_since(t2);
+    timing["iteration"] = iteration_;
+    timing["sample_seconds"] = sample_s;
+    timing["train_seconds"] = train_s;
+    timing["eval_seconds"] = eval_s;
+    timing["env_steps_per_second"] = double(env_steps_ - steps_before) / std::max(sample_s, 1e-9);
+    timing["updates_per_second"] = config_.num_train_steps_per_itr / std::max(train_s, 1e-9);
+    log_->append(metrics, timing);
+    if ((config_.checkpoint_every > 0 && iteration_ % config_.checkpoint_every == 0) ||
+        iteration_ == last)
+      save_checkpoint();
+
+    const double elapsed = seconds_since(run_start);
+    const double eta = elapsed / (iteration_ - first) * (last - iteration_);
+    progress << "iter " << iteration_ << "/" << config_.num_iterations << "  env steps "
+             << env_steps_;
+    if (metrics.count("test_return"))
+      progress << "  test return " << std::fixed << std::setprecision(2) << metrics["test_return"];
+    progress << std::defaultfloat << std::setprecision(3) << "  (sample " << sample_s << "s, train "
+             << train_s << "s, eval " << eval_s << "s)  ETA " << format_duration(eta) << std::endl;
+  }
+}
+
+void Trainer::save_checkpoint() const {
+  BinaryWriter w;
+  w.put_string(kCheckpointMagic);
+  w.put_string(to_json(config_).dump());
+  w.put<int32_t>(iteration_);
+  w.put<int64_t>(env_steps_);
+  w.put<int64_t>(train_steps_);
+  w.put<uint64_t>(env_seeds_);
+  put_rng(w, rng_tasks_);
+  put_rng(w, rng_act_);
+  put_rng(w, rng_batch_);
+  put_rng(w, rng_train_);
+  w.put_vector(task_order_);
+  agent_->save(w);
+  for (const ReplayBuffer& b : rl_) b.save(w);
+  for (const ReplayBuffer& b : enc_) b.save(w);
+  nlohmann::json history = {{"metrics", log_->metrics()}, {"timing", log_->timing()}};
+  w.put_string(history.dump());
+  w.put_string(kCheckpointMagic);  // a complete file ends with the magic again
+  nn::write_file_atomic(config_.run_dir + "/checkpoint.bin",
+                        [&](std::ostream& out) { out << w.bytes(); });
+}
+
+void Trainer::load_checkpoint(const std::string& path) {
+  const std::string bytes = read_file(path);
+  BinaryReader r(bytes.data(), bytes.size(), path);
+  if (r.get_string("header") != kCheckpointMagic) r.fail("header", "not a checkpoint");
+  nlohmann::json saved = nlohmann::json::parse(r.get_string("config"));
+  saved.erase("run_dir");
+  nlohmann::json now = to_json(config_);
+  now.erase("run_dir");
+  if (saved != now) r.fail("config", "the run's config.json differs from the checkpoint's");
+  iteration_ = r.get<int32_t>("iteration");
+  env_steps_ = r.get<int64_t>("env steps");
+  train_steps_ = r.get<int64_t>("train steps");
+  env_seeds_ = r.get<uint64_t>("env seeds");
+  get_rng(r, rng_tasks_);
+  get_rng(r, rng_act_);
+  get_rng(r, rng_batch_);
+  get_rng(r, rng_train_);
+  r.get_vector(task_order_, "task order");
+  agent_->load(r);
+  for (ReplayBuffer& b : rl_) b.load(r);
+  for (ReplayBuffer& b : enc_) b.load(r);
+  const nlohmann::json history = nlohmann::json::parse(r.get_string("metrics history"));
+  if (r.get_string("trailer") != kCheckpointMagic || !r.done())
+    r.fail("trailer", "checkpoint is incomplete");
+  std::vector<Row> metrics = history["metrics"].get<std::vector<Row>>();
+  std::vector<Row> timing = history["timing"].get<std::vector<Row>>();
+  log_->restore(std::move(metrics), std::move(timing));
+}
+
+}  // namespace ocean::bench

@@ -1,0 +1,84 @@
+#pragma once
+// The meta-training loop (PEARL Alg. 1 / OCEAN Alg. 1), trajectory collection (Alg. 2) and
+// PEARL's evaluation protocol, for any MetaAgent. A run lives in one folder: config.json,
+// tasks.json, metrics.csv / metrics.jsonl (deterministic for a seed), timing.csv (wall clock),
+// checkpoint.bin (written atomically every checkpoint_every iterations and at the end).
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/meta_agent.h"
+#include "agents/replay_buffer.h"
+#include "bench/config.h"
+#include "bench/metrics.h"
+#include "tasks/family.h"
+
+namespace ocean::bench {
+
+/// Returns of an evaluation: per task, the return of each successive trajectory.
+struct Evaluation {
+  std::vector<std::vector<double>> returns;  // (tasks, trajectories)
+  /// PEARL's score: the mean over tasks of the last trajectory's return.
+  double final_return() const;
+  /// Mean return of trajectory k over the tasks that have one.
+  std::vector<double> by_trajectory() const;
+};
+
+class Trainer {
+ public:
+  /// A new run in config.run_dir (created; config.json and tasks.json written into it).
+  explicit Trainer(Config config);
+  ~Trainer();
+  /// The run in `run_dir`, continued from its checkpoint: the rest of the run gives the same
+  /// metrics as an uninterrupted one (same seed and thread count).
+  static std::unique_ptr<Trainer> resume(const std::string& run_dir);
+  /// Loads `checkpoint` (a checkpoint.bin, or a run folder) for evaluation.
+  static std::unique_ptr<Trainer> open(const std::string& checkpoint);
+
+  /// Trains until `config().num_iterations` (or `stop_after` more iterations when >= 0),
+  /// printing a progress line per iteration to `progress`. Throws std::runtime_error naming the
+  /// iteration and the loss when a loss is not finite; the last checkpoint stays as it was.
+  void run(std::ostream& progress, int stop_after = -1);
+  /// PEARL's evaluation on `tasks` (deterministic actions, online posterior) from an Rng
+  /// seeded by `seed`, so evaluating never disturbs training.
+  Evaluation evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed);
+
+  const Config& config() const { return config_; }
+  const tasks::TaskSet& task_set() const { return task_set_; }
+  int iteration() const { return iteration_; }
+  const MetricsLog& metrics() const { return *log_; }
+
+ private:
+  struct Rollout {
+    double ret = 0;
+    int steps = 0;
+  };
+  Trainer(Config config, bool fresh);
+  Rollout rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
+                  ReplayBuffer* enc);
+  void collect(int task, int steps, bool update_posterior, bool add_to_enc);
+  void train_step(Row& sums);
+  void save_checkpoint() const;
+  void load_checkpoint(const std::string& path);
+  uint64_t next_env_seed() { return config_.seed * 1000003ULL + env_seeds_++; }
+
+  Config config_;
+  std::unique_ptr<tasks::Family> family_;
+  tasks::TaskSet task_set_;
+  std::vector<std::unique_ptr<tasks::Env>> train_envs_;
+  std::vector<ReplayBuffer> rl_, enc_;
+  std::unique_ptr<MetaAgent> agent_;
+  std::unique_ptr<MetricsLog> log_;
+  int max_path_ = 0;
+  int iteration_ = 0;
+  long env_steps_ = 0, train_steps_ = 0;
+  uint64_t env_seeds_ = 0;
+  Rng rng_tasks_, rng_act_, rng_batch_, rng_train_;
+  MetaBatch batch_;
+  std::vector<int> task_order_;  // sampling without replacement: a shuffled pass over tasks
+  std::vector<float> obs_, next_obs_, act_;
+};
+
+}  // namespace ocean::bench

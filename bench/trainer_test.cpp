@@ -1,0 +1,137 @@
+// The harness end to end on a tiny point-robot run: reproducible metrics, resume equal to an
+// uninterrupted run, bad configs rejected, and a non-finite loss stopping the run with the
+// iteration and the loss named while the last checkpoint stays intact.
+#include "bench/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ocean::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Config tiny(const std::string& name) {
+  Config c;
+  c.task = "point-robot";
+  c.task_params = {{"train_tasks", 4}, {"test_tasks", 2}};
+  c.latent = nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":2}])");
+  c.net_size = 16;
+  c.net_depth = 1;
+  c.encoder_size = 16;
+  c.encoder_depth = 1;
+  c.num_iterations = 3;
+  c.num_initial_steps = 40;
+  c.num_tasks_sample = 2;
+  c.num_steps_prior = 20;
+  c.num_extra_rl_steps_posterior = 20;
+  c.num_train_steps_per_itr = 5;
+  c.meta_batch = 2;
+  c.batch_size = 16;
+  c.embedding_batch_size = 8;
+  c.num_steps_per_eval = 40;
+  c.num_eval_train_tasks = 1;
+  c.checkpoint_every = 1;
+  c.reward_scale = 10;
+  c.run_dir = (fs::temp_directory_path() / ("ocean_trainer_test_" + name)).string();
+  fs::remove_all(c.run_dir);
+  return c;
+}
+
+TEST(Trainer, SameSeedSameMetrics) {
+  Config a = tiny("a"), b = tiny("b");
+  std::ostringstream log;
+  Trainer(a).run(log);
+  Trainer(b).run(log);
+  const std::string ma = slurp(fs::path(a.run_dir) / "metrics.csv");
+  EXPECT_GT(ma.size(), 100u);
+  EXPECT_EQ(ma, slurp(fs::path(b.run_dir) / "metrics.csv"));
+  EXPECT_EQ(slurp(fs::path(a.run_dir) / "metrics.jsonl"),
+            slurp(fs::path(b.run_dir) / "metrics.jsonl"));
+  EXPECT_EQ(slurp(fs::path(a.run_dir) / "tasks.json"), slurp(fs::path(b.run_dir) / "tasks.json"));
+  EXPECT_NE(ma.find("test_return"), std::string::npos);
+  EXPECT_NE(ma.find("qf_loss"), std::string::npos);
+  EXPECT_NE(log.str().find("iter 3/3"), std::string::npos) << log.str();
+  Config other = tiny("c");
+  other.seed = 1;
+  Trainer(other).run(log);
+  EXPECT_NE(ma, slurp(fs::path(other.run_dir) / "metrics.csv"));
+}
+
+TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
+  Config whole = tiny("whole"), split = tiny("split");
+  std::ostringstream log;
+  Trainer(whole).run(log);
+  Trainer(split).run(log, /*stop_after=*/2);
+  std::unique_ptr<Trainer> resumed = Trainer::resume(split.run_dir);
+  EXPECT_EQ(resumed->iteration(), 2);
+  resumed->run(log);
+  EXPECT_EQ(resumed->iteration(), 3);
+  EXPECT_EQ(slurp(fs::path(whole.run_dir) / "metrics.csv"),
+            slurp(fs::path(split.run_dir) / "metrics.csv"));
+  EXPECT_EQ(slurp(fs::path(whole.run_dir) / "metrics.jsonl"),
+            slurp(fs::path(split.run_dir) / "metrics.jsonl"));
+}
+
+TEST(Trainer, TruncatedCheckpointIsAnError) {
+  Config c = tiny("truncated");
+  c.num_iterations = 1;
+  std::ostringstream log;
+  Trainer(c).run(log);
+  const fs::path ckpt = fs::path(c.run_dir) / "checkpoint.bin";
+  fs::resize_file(ckpt, fs::file_size(ckpt) / 2);
+  try {
+    Trainer::open(c.run_dir);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trainer, NonFiniteLossStopsTheRunAndKeepsTheCheckpoint) {
+  Config good = tiny("nan");
+  good.num_iterations = 1;
+  std::ostringstream log;
+  Trainer(good).run(log);
+  const fs::path ckpt = fs::path(good.run_dir) / "checkpoint.bin";
+  const std::string before = slurp(ckpt);
+  Config bad = good;
+  bad.reward_scale = 1e30;  // (Q - y)^2 overflows float: an infinite critic loss
+  bad.num_iterations = 2;
+  try {
+    Trainer(bad).run(log);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("iteration 0"), std::string::npos) << what;
+    EXPECT_NE(what.find("qf_loss"), std::string::npos) << what;
+  }
+  EXPECT_EQ(slurp(ckpt), before);
+}
+
+TEST(Trainer, BadConfigIsRejectedByName) {
+  Config c = tiny("bad");
+  c.latent = nlohmann::json::parse(R"([{"family":"dirchlet","groups":1,"dim":2}])");
+  try {
+    Trainer t(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("latent[0].family"), std::string::npos) << e.what();
+  }
+  Config t2 = tiny("badtask");
+  t2.task_params = {{"train_taks", 3}};
+  EXPECT_THROW(Trainer{t2}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ocean::bench

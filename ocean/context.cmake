@@ -1,0 +1,4 @@
+# The context agent (global encoder + SAC): PEARL and Stochastic PEARL; OCEAN builds on it.
+add_library(ocean_context ${CMAKE_CURRENT_LIST_DIR}/context_agent.cpp)
+target_link_libraries(ocean_context PUBLIC ocean_agents ocean_latent)
+ocean_add_test(context_agent_test ${CMAKE_CURRENT_LIST_DIR}/context_agent_test.cpp ocean_context)

@@ -1,0 +1,65 @@
+#pragma once
+// The context agent: a global context encoder (per-context MLP, product of experts over a
+// task's contexts, a reparameterised sample, its KL to the prior) joined to SAC. PEARL and
+// Stochastic PEARL are configurations of it (paper Table 1): a Gaussian global latent with the
+// plain product, z drawn once per trajectory (PEARL) or at every step (Stochastic PEARL).
+
+#include <vector>
+
+#include "agents/meta_agent.h"
+#include "agents/nn/layers.h"
+#include "agents/nn/optim.h"
+#include "agents/sac/sac.h"
+#include "ocean/latent_space.h"
+
+namespace ocean {
+
+/// When the global z is drawn from the current belief during rollouts.
+enum class ZSampling { kPerTrajectory, kPerStep };
+
+struct ContextAgentConfig {
+  int obs_dim = 0, act_dim = 0;
+  bool use_next_obs_in_context = false;  // context rows [s, a, r, s'] instead of [s, a, r]
+  LatentSpace global;                    // the global latent space
+  Product product = Product::kPlain;     // PEARL: plain; OCEAN: weighted
+  ZSampling z_sampling = ZSampling::kPerTrajectory;
+  int encoder_size = 200, encoder_depth = 3;  // context encoder MLP
+  double kl_lambda = 0.1;                     // weight of the global KL (summed over tasks)
+  SacConfig sac;                              // latent_dim is set from `global`
+};
+
+class ContextAgent : public MetaAgent {
+ public:
+  ContextAgent(ContextAgentConfig config, Rng& init_rng);
+
+  void reset_belief() override;
+  void infer_posterior(const nn::Mat& context) override;
+  void infer_posterior_from_online_context() override;
+  void start_trajectory(Rng& rng) override;
+  void act(const float* obs, bool deterministic, Rng& rng, float* action) override;
+  void observe(const float* obs, const float* action, float reward, const float* next_obs,
+               bool terminal, Rng& rng) override;
+  TrainStats train(const MetaBatch& batch, Rng& rng) override;
+  int context_dim() const override { return context_dim_; }
+  void save(BinaryWriter& out) const override;
+  void load(BinaryReader& in) override;
+
+  /// The z the next action uses (1, latent width).
+  const nn::Mat& z() const { return z_; }
+  /// The current belief's parameters.
+  const PosteriorValue<float>& belief() const { return belief_; }
+  Sac& sac() { return sac_; }
+
+ private:
+  ContextAgentConfig config_;
+  int context_dim_;
+  nn::Mlp<float> encoder_;
+  nn::Adam<float> encoder_adam_;
+  Sac sac_;
+  PosteriorValue<float> belief_;
+  nn::Mat z_, obs_z_, outputs_;
+  std::vector<float> online_;  // (rows, context_dim) context gathered by observe()
+  nn::Tape<float> tape_, infer_tape_;
+};
+
+}  // namespace ocean

@@ -1,0 +1,71 @@
+#include "tasks/env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace ocean::tasks {
+
+Env::Env(EnvDims dims, int goal_dim, Task task, bool schedule_restarts_each_episode)
+    : dims_(dims),
+      goal_dim_(goal_dim),
+      task_(std::move(task)),
+      restarts_(schedule_restarts_each_episode),
+      action_(dims.act_dim) {
+  if (dims.obs_dim <= 0 || dims.act_dim <= 0 || dims.max_steps <= 0) {
+    throw std::invalid_argument("env of family " + task_.family +
+                                ": obs_dim, act_dim and max_steps must be positive");
+  }
+  validate(task_, goal_dim_);
+}
+
+void Env::set_task(const Task& task) {
+  validate(task, goal_dim_);
+  task_ = task;
+  schedule_step_ = 0;
+  stage_ = 0;
+  running_ = false;
+}
+
+void Env::reset(uint64_t seed, float* obs) {
+  rng_.reseed(seed);
+  episode_step_ = 0;
+  if (restarts_) schedule_step_ = 0;
+  stage_ = stage_at(task_, schedule_step_);
+  reset_physics(rng_, obs);
+  running_ = true;
+}
+
+StepResult Env::step(const float* action, float* obs) {
+  if (!running_) {
+    throw std::logic_error("task " + task_.family + ": step at step " +
+                           std::to_string(episode_step_) +
+                           " without a running episode (call reset first)");
+  }
+  for (int i = 0; i < dims_.act_dim; ++i) {
+    if (!std::isfinite(action[i])) {
+      std::ostringstream what;
+      what << "task " << task_.family << ": non-finite action[" << i << "] = " << action[i]
+           << " at step " << episode_step_;
+      throw std::invalid_argument(what.str());
+    }
+    action_[i] = std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
+  }
+  stage_ = stage_at(task_, schedule_step_);
+  const Transition t = advance(action_.data(), task_.goals[stage_], obs);
+  ++episode_step_;
+  ++schedule_step_;
+  StepResult result;
+  result.reward = static_cast<float>(t.reward);
+  result.terminated = t.terminated;
+  result.truncated = !t.terminated && episode_step_ >= dims_.max_steps;
+  running_ = !result.terminated && !result.truncated;
+  return result;
+}
+
+EnvInfo Env::info() const {
+  return {stage_, task_.goals[stage_], episode_step_, schedule_step_};
+}
+
+}  // namespace ocean::tasks

@@ -1,0 +1,122 @@
+#include "tasks/family.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace ocean::tasks {
+
+ParamReader::ParamReader(std::string family, const nlohmann::json& params)
+    : family_(std::move(family)), params_(params.is_null() ? nlohmann::json::object() : params) {
+  if (!params_.is_object()) {
+    throw std::invalid_argument("family " + family_ + ": parameters must be a JSON object, got " +
+                                params_.dump());
+  }
+}
+
+void ParamReader::fail(const std::string& key, const std::string& why) const {
+  throw std::invalid_argument("family " + family_ + ": parameter \"" + key + "\" " + why);
+}
+
+double ParamReader::number(const std::string& key, double fallback, double lo, double hi) {
+  double x = fallback;
+  if (params_.contains(key)) {
+    const nlohmann::json& v = params_.at(key);
+    if (!v.is_number()) fail(key, "must be a number, got " + v.dump());
+    x = v.get<double>();
+  }
+  if (!(x >= lo && x <= hi)) {
+    std::ostringstream why;
+    why << "must be in [" << lo << ", " << hi << "], got " << x;
+    fail(key, why.str());
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+int ParamReader::integer(const std::string& key, int fallback, int lo, int hi) {
+  int x = fallback;
+  if (params_.contains(key)) {
+    const nlohmann::json& v = params_.at(key);
+    if (!v.is_number_integer()) fail(key, "must be an integer, got " + v.dump());
+    const auto wide = v.get<int64_t>();
+    if (wide < lo || wide > hi) {
+      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                    std::to_string(wide));
+    }
+    x = static_cast<int>(wide);
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+bool ParamReader::boolean(const std::string& key, bool fallback) {
+  bool x = fallback;
+  if (params_.contains(key)) {
+    const nlohmann::json& v = params_.at(key);
+    if (!v.is_boolean()) fail(key, "must be true or false, got " + v.dump());
+    x = v.get<bool>();
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+nlohmann::json ParamReader::value(const std::string& key, const nlohmann::json& fallback) {
+  nlohmann::json x = params_.contains(key) ? params_.at(key) : fallback;
+  resolved_[key] = x;
+  return x;
+}
+
+void ParamReader::finish() const {
+  for (const auto& [key, v] : params_.items()) {
+    if (!resolved_.contains(key)) {
+      throw std::invalid_argument("family " + family_ + ": unknown parameter \"" + key + "\"");
+    }
+  }
+}
+
+CommonParams read_common(ParamReader& reader, const CommonParams& defaults) {
+  CommonParams p;
+  p.train_tasks = reader.integer("train_tasks", defaults.train_tasks, 1, 1000000);
+  p.test_tasks = reader.integer("test_tasks", defaults.test_tasks, 1, 1000000);
+  p.max_steps = reader.integer("max_steps", defaults.max_steps, 1, 100000000);
+  p.schedule_restarts_each_episode =
+      reader.boolean("schedule_restarts_each_episode", defaults.schedule_restarts_each_episode);
+  return p;
+}
+
+StageParams read_stages(ParamReader& reader, const StageParams& defaults, int max_steps) {
+  StageParams p;
+  p.stages = reader.integer("stages", defaults.stages, 1, std::max(1, max_steps / 2));
+  const double limit = max_steps / (2.0 * p.stages);
+  p.jitter = reader.number("jitter", defaults.jitter, 0, limit);
+  if (!(p.jitter < limit)) {
+    reader.fail("jitter", "must be below max_steps / (2 * stages) = " + std::to_string(limit));
+  }
+  return p;
+}
+
+Family::Family(std::string name, const ParamReader& reader, CommonParams common, EnvDims dims,
+               int goal_dim)
+    : name_(std::move(name)),
+      params_(reader.resolved()),
+      common_(common),
+      dims_(dims),
+      goal_dim_(goal_dim) {
+  reader.finish();
+}
+
+Task Family::make_task(std::vector<std::vector<double>> goals,
+                       std::vector<int> switch_steps) const {
+  return {name_, params_, std::move(goals), std::move(switch_steps)};
+}
+
+std::unique_ptr<Env> Family::make_env(const Task& task) const {
+  if (task.family != name_) {
+    throw std::invalid_argument("family " + name_ + ": cannot run a task of family " + task.family);
+  }
+  validate(task, goal_dim_);
+  return create_env(task);
+}
+
+}  // namespace ocean::tasks
