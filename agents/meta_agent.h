@@ -15,11 +15,13 @@ namespace ocean {
 
 /// One gradient step's data: per task of the meta-batch, a context batch and an RL batch.
 struct MetaBatch {
-  int tasks = 0;         // T
-  int context_rows = 0;  // n per task
-  int rl_rows = 0;       // B per task
-  nn::Mat context;       // (T * n, context_dim), task-major
-  TransitionBatch rl;    // (T * B, ...), task-major
+  int tasks = 0;              // T
+  int context_rows = 0;       // n per task
+  int rl_rows = 0;            // B per task
+  int trajectory_length = 0;  // > 0: each task's B rl rows are whole trajectories of this
+                              // length, in order (agents that train on trajectories)
+  nn::Mat context;            // (T * n, context_dim), task-major
+  TransitionBatch rl;         // (T * B, ...), task-major
 };
 
 /// Scalar diagnostics of one gradient step, by name (losses, KL, alpha, ...).
@@ -48,6 +50,8 @@ class MetaAgent {
   /// naming the loss if any loss is not finite (before any parameter changes).
   virtual TrainStats train(const MetaBatch& batch, Rng& rng) = 0;
 
+  /// Whether the RL batch must hold whole trajectories in order (OCEAN's local encoder).
+  virtual bool trains_on_trajectories() const { return false; }
   /// Width of a context row this agent expects.
   virtual int context_dim() const = 0;
   /// Networks, optimiser states and anything else needed to resume bit for bit.

@@ -69,6 +69,25 @@ void ReplayBuffer::sample(Rng& rng, int n, TransitionBatch& out, int row) const 
   for (int k = 0; k < n; ++k) copy_transition(rng.below(size_), out, row + k);
 }
 
+void ReplayBuffer::sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out,
+                                       int row) const {
+  if (trajectories_.empty())
+    throw std::logic_error("ReplayBuffer::sample_trajectories: no stored trajectory");
+  for (int k = 0; k < n; ++k) {
+    // Rejection: trajectories of other lengths (early terminations) are redrawn.
+    const Span* pick = nullptr;
+    for (int tries = 0; tries < 1000 && !pick; ++tries) {
+      const Span& s = trajectories_[rng.below(trajectories_.size())];
+      if (s.length == size_t(length)) pick = &s;
+    }
+    if (!pick)
+      throw std::logic_error("ReplayBuffer::sample_trajectories: no stored trajectory of length " +
+                             std::to_string(length));
+    for (int t = 0; t < length; ++t)
+      copy_transition((pick->start + size_t(t)) % capacity_, out, row + k * length + t);
+  }
+}
+
 void ReplayBuffer::write_context(size_t i, bool with_next_obs, nn::Mat& out, int row) const {
   float* dst = &out(row, 0);
   dst = std::copy_n(&obs_[i * obs_dim_], obs_dim_, dst);

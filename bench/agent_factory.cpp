@@ -3,10 +3,48 @@
 #include <stdexcept>
 
 #include "ocean/context_agent.h"
+#include "ocean/ocean_agent.h"
 
 namespace ocean::bench {
 
+namespace {
+
+SacConfig sac_config(const Config& c) {
+  return SacConfig{.net_size = c.net_size,
+                   .net_depth = c.net_depth,
+                   .critic = parse_critic(c.critic),
+                   .lr = c.lr,
+                   .gamma = c.gamma,
+                   .tau = c.tau,
+                   .reward_scale = c.reward_scale,
+                   .policy_mean_reg = c.policy_mean_reg,
+                   .policy_std_reg = c.policy_std_reg,
+                   .max_grad_norm = c.max_grad_norm};
+}
+
+std::unique_ptr<MetaAgent> make_ocean(const Config& c, int obs_dim, int act_dim, Rng& rng) {
+  OceanAgentConfig a;
+  a.obs_dim = obs_dim;
+  a.act_dim = act_dim;
+  a.use_next_obs_in_context = c.use_next_obs_in_context;
+  if (c.agent != "ocean-no-global") a.global = LatentSpace::from_json(c.latent, "latent");
+  a.product = c.product == "weighted" ? Product::kWeighted : Product::kPlain;
+  a.encoder_size = c.encoder_size;
+  a.encoder_depth = c.encoder_depth;
+  a.local.kind = c.agent == "ocean-rnn" ? LocalEncoderKind::kLstm : LocalEncoderKind::kVrnn;
+  a.local.latent = LatentSpace::from_json(c.local_latent, "local_latent");
+  a.local.hidden = c.local_hidden;
+  a.local.temporal_resolution = c.temporal_resolution;
+  a.local.input = c.tr_input == "block" ? TrInput::kBlock : TrInput::kEvery;
+  a.kl_lambda = c.kl_lambda;
+  a.sac = sac_config(c);
+  return std::make_unique<OceanAgent>(std::move(a), rng);
+}
+
+}  // namespace
+
 std::unique_ptr<MetaAgent> make_agent(const Config& c, int obs_dim, int act_dim, Rng& rng) {
+  if (c.agent.rfind("ocean", 0) == 0) return make_ocean(c, obs_dim, act_dim, rng);
   ContextAgentConfig a;
   a.obs_dim = obs_dim;
   a.act_dim = act_dim;
@@ -22,16 +60,7 @@ std::unique_ptr<MetaAgent> make_agent(const Config& c, int obs_dim, int act_dim,
   a.encoder_size = c.encoder_size;
   a.encoder_depth = c.encoder_depth;
   a.kl_lambda = c.kl_lambda;
-  a.sac = SacConfig{.net_size = c.net_size,
-                    .net_depth = c.net_depth,
-                    .critic = parse_critic(c.critic),
-                    .lr = c.lr,
-                    .gamma = c.gamma,
-                    .tau = c.tau,
-                    .reward_scale = c.reward_scale,
-                    .policy_mean_reg = c.policy_mean_reg,
-                    .policy_std_reg = c.policy_std_reg,
-                    .max_grad_norm = c.max_grad_norm};
+  a.sac = sac_config(c);
   return std::make_unique<ContextAgent>(std::move(a), rng);
 }
 

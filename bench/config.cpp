@@ -24,7 +24,7 @@ std::vector<Field> fields(Config& c) {
       {"task", &c.task, "registered task family (see `ocean tasks`)"},
       {"task_params", &c.task_params, "the family's parameters (JSON object)"},
       {"seed", &c.seed, "seeds task sets, networks, sampling"},
-      {"agent", &c.agent, "pearl | stochastic-pearl"},
+      {"agent", &c.agent, "pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global"},
       {"critic", &c.critic, "v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)"},
       {"latent", &c.latent, "global latent space: list of {family, groups, dim}"},
       {"product", &c.product, "product of experts: plain (PEARL) | weighted (OCEAN)"},
@@ -33,6 +33,10 @@ std::vector<Field> fields(Config& c) {
       {"encoder_size", &c.encoder_size, "width of the context encoder's hidden layers"},
       {"encoder_depth", &c.encoder_depth, "hidden layers of the context encoder"},
       {"use_next_obs_in_context", &c.use_next_obs_in_context, "context rows [s, a, r, s']"},
+      {"local_latent", &c.local_latent, "OCEAN: local latent space (list of blocks)"},
+      {"local_hidden", &c.local_hidden, "OCEAN: hidden width of the local encoder"},
+      {"temporal_resolution", &c.temporal_resolution, "OCEAN: steps per local latent refresh"},
+      {"tr_input", &c.tr_input, "OCEAN: every (each tr-th transition) | block (tr together)"},
       {"lr", &c.lr, "Adam learning rate of every network"},
       {"gamma", &c.gamma, "discount"},
       {"tau", &c.tau, "Polyak rate of the target networks"},
@@ -161,8 +165,16 @@ void validate(const Config& c) {
   auto require = [](bool ok, const char* key, const std::string& why) {
     if (!ok) throw std::invalid_argument(std::string("config key '") + key + "': " + why);
   };
-  require(c.agent == "pearl" || c.agent == "stochastic-pearl", "agent",
-          "unknown agent '" + c.agent + "' (expected pearl, stochastic-pearl)");
+  require(c.agent == "pearl" || c.agent == "stochastic-pearl" || c.agent == "ocean" ||
+              c.agent == "ocean-rnn" || c.agent == "ocean-no-global",
+          "agent",
+          "unknown agent '" + c.agent +
+              "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global)");
+  require(c.tr_input == "every" || c.tr_input == "block", "tr_input",
+          "unknown input mode '" + c.tr_input + "' (expected every, block)");
+  require(c.temporal_resolution >= 1, "temporal_resolution", "must be at least 1");
+  require(c.local_hidden > 0, "local_hidden", "must be positive");
+  require(c.local_latent.is_array(), "local_latent", "must be a JSON list of blocks");
   require(c.critic == "v" || c.critic == "twin_q", "critic",
           "unknown critic '" + c.critic + "' (expected v, twin_q)");
   require(c.product == "plain" || c.product == "weighted", "product",

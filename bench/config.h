@@ -17,7 +17,7 @@ struct Config {
   int seed = 0;                                           // seeds task sets, networks, sampling
 
   // ---- agent ----
-  std::string agent = "pearl";  // pearl | stochastic-pearl
+  std::string agent = "pearl";  // pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global
   std::string critic = "v";     // v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)
   nlohmann::json latent = nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":5}])");
   std::string product = "plain";         // product of experts: plain (PEARL) | weighted (OCEAN)
@@ -26,6 +26,11 @@ struct Config {
   int encoder_size = 200;                // width of the context encoder's hidden layers
   int encoder_depth = 3;                 // hidden layers of the context encoder
   bool use_next_obs_in_context = false;  // context rows [s, a, r, s'] instead of [s, a, r]
+  nlohmann::json local_latent =
+      nlohmann::json::parse(R"([{"family":"categorical","groups":2,"dim":3}])");  // OCEAN
+  int local_hidden = 300;          // OCEAN: hidden width H of the local encoder
+  int temporal_resolution = 10;    // OCEAN: steps per local latent refresh (tr)
+  std::string tr_input = "every";  // OCEAN: every (each tr-th transition) | block (tr side by side)
 
   // ---- SAC ----
   double lr = 3e-4;               // Adam learning rate of every network

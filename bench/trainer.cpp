@@ -102,6 +102,10 @@ Trainer::Trainer(Config config, bool fresh)
   batch_.tasks = config_.meta_batch;
   batch_.context_rows = config_.embedding_batch_size;
   batch_.rl_rows = config_.batch_size;
+  if (agent_->trains_on_trajectories()) {  // OCEAN: ceil(batch / length) whole trajectories
+    batch_.trajectory_length = max_path_;
+    batch_.rl_rows = (config_.batch_size + max_path_ - 1) / max_path_ * max_path_;
+  }
   batch_.context.resize(batch_.tasks * batch_.context_rows, agent_->context_dim());
   batch_.rl.resize(batch_.tasks * batch_.rl_rows, dims.obs_dim, dims.act_dim);
 
@@ -203,7 +207,11 @@ void Trainer::train_step(Row& sums) {
     const int task = int(rng_batch_.below(uint64_t(num_train)));  // PEARL: with replacement
     enc_[task].sample_context(rng_batch_, n, config_.use_next_obs_in_context, batch_.context,
                               k * n);
-    rl_[task].sample(rng_batch_, B, batch_.rl, k * B);
+    if (batch_.trajectory_length > 0)
+      rl_[task].sample_trajectories(rng_batch_, B / batch_.trajectory_length,
+                                    batch_.trajectory_length, batch_.rl, k * B);
+    else
+      rl_[task].sample(rng_batch_, B, batch_.rl, k * B);
   }
   const TrainStats stats = agent_->train(batch_, rng_train_);
   for (const auto& [k, v] : stats) sums[k] += v;

@@ -296,7 +296,16 @@ Var LatentSpace::sample(Tape<T>& tape, const Posterior& q, Rng& rng) const {
             dist::gumbel_softmax(tape, p.a, noise, static_cast<T>(b.temperature), b.dim));
         break;
       case LatentFamily::kDirichlet:
-        parts.push_back(dist::dirichlet_rsample(tape, p.a, rng, b.dim));
+        if (inverse_cdf_gammas_) {
+          const Matrix<T> alpha = tape.value(p.a);
+          noise.resize(alpha.rows(), alpha.cols());
+          for (Eigen::Index i = 0; i < alpha.size(); ++i)
+            noise.data()[i] = static_cast<T>(
+                dist::gamma_log_quantile(double(alpha.data()[i]), rng.uniform_open()));
+          parts.push_back(dist::dirichlet_rsample(tape, p.a, noise, b.dim));
+        } else {
+          parts.push_back(dist::dirichlet_rsample(tape, p.a, rng, b.dim));
+        }
         break;
     }
   }

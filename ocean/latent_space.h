@@ -135,8 +135,14 @@ class LatentSpace {
   template <class T>
   void sample(const PosteriorValue<T>& q, Rng& rng, nn::Matrix<T>& z) const;
 
+  /// Dirichlet blocks draw their Gammas by the inverse CDF of one uniform each instead of
+  /// Marsaglia-Tsang: slower, but with the generator's state fixed the sample is then a smooth
+  /// function of alpha whose derivative is the implicit gradient (for finite-difference checks).
+  void set_inverse_cdf_gammas(bool on) { inverse_cdf_gammas_ = on; }
+
  private:
   std::vector<LatentBlock> blocks_;
+  bool inverse_cdf_gammas_ = false;
   int output_width_ = 0;
   int sample_width_ = 0;
 };

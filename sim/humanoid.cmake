@@ -5,7 +5,8 @@ target_include_directories(ocean_humanoid SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 target_link_libraries(ocean_humanoid PUBLIC ${BULLET_LIBRARIES} Eigen3::Eigen
                                             nlohmann_json::nlohmann_json)
 
-ocean_add_test(humanoid_test humanoid_test.cpp ocean_humanoid)
+find_package(Threads REQUIRED)
+ocean_add_test(humanoid_test humanoid_test.cpp ocean_humanoid Threads::Threads)
 if(mujoco_FOUND AND OCEAN_BUILD_TESTS)
   # With MuJoCo at hand the test also compiles our MJCF and compares MuJoCo's model to ours.
   target_link_libraries(humanoid_test PRIVATE mujoco::mujoco)

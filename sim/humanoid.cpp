@@ -308,15 +308,65 @@ class HumanoidSolver final : public btMultiBodyConstraintSolver {
   static constexpr int kReservedRows = 512;
 };
 
-// Bullet files a joint limit under the simulation island of its link's collider, or else of its
-// parent link's; a hinge between two chain links (the hips' middle hinge: neither has a collider)
-// lands in no island and is never solved. The whole humanoid is one island: use the torso's.
+// A hinge range as Bullet's joint limit, with two changes.
+// Islands: Bullet files a joint limit under the simulation island of its link's collider, or else
+// of its parent link's; a hinge between two chain links (the hips' middle hinge: neither has a
+// collider) lands in no island and is never solved. The whole humanoid is one island: the torso's.
+// Rows: Bullet adds a row only once the hinge is past its limit, so a fast hinge overshoots by
+// about qdot * dt. Here a row is also added when the hinge could reach its limit within this step
+// (a speculative row, as Bullet does for contacts): it lets the hinge close the gap and no more.
 class JointLimit final : public btMultiBodyJointLimitConstraint {
  public:
   using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;
 
   int getIslandIdA() const override { return m_bodyA->getBaseCollider()->getIslandTag(); }
   int getIslandIdB() const override { return m_bodyB->getBaseCollider()->getIslandTag(); }
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    const btScalar q = m_bodyA->getJointPos(m_linkA);
+    const btScalar qdot = m_bodyA->getJointVel(m_linkA);
+    const btScalar dt = info.m_timeStep;
+    for (int row = 0; row < 2; ++row) {  // row 0: lower limit, row 1: upper limit
+      const btScalar gap = row == 0 ? q - m_lowerBound : m_upperBound - q;  // < 0: past it
+      const btScalar closing = row == 0 ? -qdot : qdot;                     // rate gap shrinks
+      if (gap > 0 && gap >= kSpeculation * closing * dt) continue;
+      setPosition(row, gap);
+      btMultiBodySolverConstraint& c = rows.expandNonInitializing();
+      c.m_orgConstraint = this;
+      c.m_orgDofIndex = row;
+      c.m_multiBodyA = m_bodyA;
+      c.m_multiBodyB = m_bodyB;
+      const btVector3 zero(0, 0, 0);
+      const btScalar rel_vel =
+          fillMultiBodyConstraint(c, data, jacobianA(row), jacobianB(row), zero, zero, zero, zero,
+                                  0, info, 0, m_maxAppliedImpulse);
+      const btMultibodyLink& link = m_bodyA->getLink(m_linkA);
+      const btVector3 axis =
+          btScalar(row == 0 ? 1 : -1) *
+          quatRotate(link.m_cachedWorldTransform.getRotation(), link.m_axes[0].m_topVec);
+      c.m_contactNormal1.setZero();
+      c.m_contactNormal2.setZero();
+      c.m_relpos1CrossNormal = axis;
+      c.m_relpos2CrossNormal = -axis;
+      if (gap > 0) {
+        // Speculative: the new rate may close at most the gap within the step.
+        c.m_rhs = (-gap / dt - rel_vel) * c.m_jacDiagABInv;
+        c.m_rhsPenetration = 0;
+        continue;
+      }
+      // Past the limit: Bullet's own rule (stop, and push back with its error reduction).
+      const bool split = info.m_splitImpulse && gap <= info.m_splitImpulsePenetrationThreshold;
+      const btScalar push = -gap * (split ? info.m_erp2 : info.m_erp) / dt * c.m_jacDiagABInv;
+      c.m_rhs = -rel_vel * c.m_jacDiagABInv + (split ? 0 : push);
+      c.m_rhsPenetration = split ? push : 0;
+    }
+  }
+
+ private:
+  // A row is added when the hinge could reach its limit within kSpeculation steps at its rate.
+  static constexpr btScalar kSpeculation = 2;
 };
 
 }  // namespace
@@ -526,10 +576,14 @@ nlohmann::json describe(const HumanoidModel& model) {
           {"friction", model.friction},
           {"ctrl_limit", model.ctrl_limit},
           {"start_height", model.start_height},
+          {"joint_order", "gym's actuator order (MuJoCo's qpos order swaps the first two)"},
+          {"contacts",
+           {{"floor", "every body, friction as above"},
+            {"self", "every body pair but welded or parent-child ones, frictionless"},
+            {"friction_cone", "pyramid: 2 directions per contact, |f_i| <= friction * f_n"}}},
           {"solver",
-           {{"type", "btMultiBodyConstraintSolver (PGS)"},
+           {{"type", "btMultiBodyConstraintSolver (PGS), semi-implicit Euler"},
             {"iterations", model.solver_iterations},
-            {"friction", "2 directions per contact, pyramid (|f_i| <= friction * f_n)"},
             {"chain_link_mass", kHumanoidChainMass},
             {"chain_link_inertia", kHumanoidChainInertia}}}};
 }

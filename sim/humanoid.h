@@ -20,16 +20,18 @@
 // Armature (MuJoCo's rotor inertia, added to the joint-space diagonal) is added to the rotational
 // inertia of the link the hinge turns, about the hinge axis: the diagonal term is the same, and the
 // link's coupling to its ancestors gains a term of the same size (<= 0.02 kg m^2, against body
-// inertias of 0.003-0.17 kg m^2). On a one-capsule body the armature is split between the capsule
+// inertias up to 0.17 kg m^2). On a one-capsule body the armature is split between the capsule
 // axis and the normal plane so that the capsule stays a principal axis (exact for every hinge but
 // hip_y, 1.7 deg off the thigh's normal plane: 0.998 of its armature). Stiffness, damping and
 // actuator torques are joint torques re-applied before every Bullet step (explicit); joint ranges
-// are btMultiBodyJointLimitConstraint rows, which Bullet adds once a hinge is past its limit.
+// are btMultiBodyJointLimitConstraint rows, added also when a hinge could reach its limit within
+// the step (Bullet adds them only once it is past, which lets a fast hinge overshoot).
 //
 // Contacts as gym's: every body touches the floor (friction 1: Bullet multiplies the two
 // coefficients, 1 x 1, where MuJoCo takes the larger); bodies touch each other without friction
-// (gym's condim 1), except bodies welded together or to their parent (MuJoCo's filterparent). Each
-// contact has two friction rows bounded separately (a pyramid, MuJoCo's default cone). Bullet
+// (gym's condim 1), but not bodies welded together nor a body and its parent (MuJoCo's
+// filterparent). Each contact has two friction rows bounded separately (a pyramid, MuJoCo's
+// default cone). Bullet
 // integrates semi-implicitly (gym's model uses RK4) with btMultiBodyConstraintSolver (PGS,
 // solver_iterations per step, gym's MuJoCo PGS uses 50), gyroscopic terms on, no link damping, no
 // sleeping, generalised velocities clamped at 1000 (Bullet's default is 100).

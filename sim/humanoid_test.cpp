@@ -12,6 +12,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "sim/humanoid_mjcf.h"
 
@@ -175,10 +176,10 @@ TEST(Humanoid, RandomActionsStayFiniteAndWithinRange) {
       lowest = std::min(lowest, h.min_clearance());
     }
   }
-  // Bullet adds a limit row only once a hinge is past its limit, so it overshoots by about one
-  // step of its rate (qdot * 0.003 s); 0.15 rad bounds that. Penetration stays below 2 cm, every
-  // generalised velocity below 100 (m/s or rad/s).
-  EXPECT_LT(worst_limit, 0.15);
+  // Limits are velocity-level rows with Bullet's error reduction, so a hinge pressed hard (by the
+  // ground, say) sits slightly past its limit: below 0.1 rad here (0.077 measured). Penetration
+  // stays below 2 cm, every generalised velocity below 100 (m/s or rad/s).
+  EXPECT_LT(worst_limit, 0.1);
   EXPECT_GT(lowest, -0.02);
   EXPECT_LT(fastest, 100);
 }
@@ -218,6 +219,29 @@ TEST(Humanoid, SameSeedSameTrajectoryBitForBit) {
   a.get_qpos(qa.data());
   c.get_qpos(qb.data());
   EXPECT_EQ(std::memcmp(qa.data(), qb.data(), sizeof(qa)), 0);
+}
+
+TEST(Humanoid, ThreadsShareNothing) {
+  // Two humanoids stepped at once on two threads follow the same trajectories as one at a time.
+  const HumanoidModel& model = humanoid_model();
+  std::array<std::array<double, kHumanoidQpos>, 2> sequential, threaded;
+  auto run = [&](unsigned seed, std::array<double, kHumanoidQpos>* qpos) {
+    Humanoid h(model);
+    std::mt19937_64 rng(seed);
+    noisy_reset(h, rng);
+    std::array<double, kHumanoidJoints> ctrl;
+    for (int t = 0; t < 300; ++t) {
+      for (double& c : ctrl) c = model.ctrl_limit * uniform(rng);
+      h.step(ctrl.data());
+    }
+    h.get_qpos(qpos->data());
+  };
+  for (int i = 0; i < 2; ++i) run(i, &sequential[i]);
+  std::thread other(run, 1, &threaded[1]);
+  run(0, &threaded[0]);
+  other.join();
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(std::memcmp(sequential[i].data(), threaded[i].data(), sizeof(sequential[i])), 0);
 }
 
 TEST(Humanoid, ActuatorForcesAreGearTimesClippedCtrl) {

@@ -23,6 +23,21 @@ class PointRobotFamily final : public Family {
   TaskSet sample_tasks(uint64_t seed) const override {
     Rng rng(seed);
     const int n = common().train_tasks + common().test_tasks;
+    if (config_.goals == PointGoals::kMultiGoal) {
+      TaskSet set;
+      for (int i = 0; i < n; ++i) {
+        std::vector<std::vector<double>> goals;
+        for (int k = 0; k < config_.stages.stages; ++k) {
+          const double a = std::numbers::pi * rng.uniform();
+          goals.push_back({std::cos(a), std::sin(a)});
+        }
+        Task task = make_task(std::move(goals),
+                              sample_switch_steps(rng, config_.stages.stages, common().max_steps,
+                                                  config_.stages.jitter));
+        (i < common().train_tasks ? set.train : set.test).push_back(std::move(task));
+      }
+      return set;
+    }
     std::vector<double> angles(n);
     if (config_.goals == PointGoals::kHalfCircle) {
       const std::vector<int> order = shuffled_indices(rng, n);
@@ -57,7 +72,9 @@ std::unique_ptr<Family> make_family(std::string name, const nlohmann::json& para
   if (config.goals == PointGoals::kDirichlet) {
     config.alpha = reader.number("alpha", config.alpha, 1e-3, 1e3);
   }
-  const CommonParams common = read_common(reader, {80, 20, 20, true});
+  const bool multi = config.goals == PointGoals::kMultiGoal;
+  const CommonParams common = read_common(reader, {80, 20, multi ? 40 : 20, true});
+  if (multi) config.stages = read_stages(reader, {2, 0.0}, common.max_steps);
   return std::make_unique<PointRobotFamily>(std::move(name), reader, config, common);
 }
 
@@ -91,11 +108,16 @@ void PointRobotEnv::write_obs(float* obs) const {
 }
 
 std::unique_ptr<Family> make_point_robot_family(const nlohmann::json& params) {
-  return make_family("point-robot", params, {PointGoals::kHalfCircle, false, 0.2, 0.2});
+  return make_family("point-robot", params, {PointGoals::kHalfCircle, false, 0.2, 0.2, {}});
 }
 
 std::unique_ptr<Family> make_point_robot_dirichlet_family(const nlohmann::json& params) {
-  return make_family("point-robot-dirichlet", params, {PointGoals::kDirichlet, true, 0.2, 0.2});
+  return make_family("point-robot-dirichlet", params, {PointGoals::kDirichlet, true, 0.2, 0.2, {}});
+}
+
+std::unique_ptr<Family> make_point_robot_multi_goal_family(const nlohmann::json& params) {
+  return make_family("point-robot-multi-goal", params,
+                     {PointGoals::kMultiGoal, false, 0.2, 0.2, {}});
 }
 
 }  // namespace ocean::tasks

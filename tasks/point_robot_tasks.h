@@ -17,6 +17,7 @@ namespace ocean::tasks {
 enum class PointGoals {
   kHalfCircle,  // point-robot: angles linspace(0, pi, train + test), shuffled (PEARL)
   kDirichlet,   // point-robot-dirichlet: angle pi * w, w ~ Beta(alpha, alpha) (the paper)
+  kMultiGoal,   // point-robot-multi-goal: `stages` angles U(0, pi), switch steps + jitter
 };
 
 // The parameters of a point-robot family.
@@ -25,6 +26,7 @@ struct PointRobotConfig {
   bool sparse = false;                         // sparse reward (within goal_radius) or dense
   double goal_radius = 0.2;                    // sparse reward radius, m
   double alpha = 0.2;                          // Beta(alpha, alpha) of the Dirichlet goals
+  StageParams stages;                          // multi-goal: goals per task and jitter
 };
 
 // One point robot on one task; observation and reward as in the file comment.
@@ -50,5 +52,10 @@ std::unique_ptr<Family> make_point_robot_family(const nlohmann::json& params);
 // point-robot-dirichlet: parameters sparse (true), goal_radius (0.2), alpha (0.2), plus the common
 // ones (80 / 20 tasks, 20 steps).
 std::unique_ptr<Family> make_point_robot_dirichlet_family(const nlohmann::json& params);
+
+std::unique_ptr<Family> make_point_robot_multi_goal_family(const nlohmann::json& params);
+// "point-robot-multi-goal": a multi-stage point robot (a small test bed for local inference):
+// `stages` goals at angles U(0, pi) on the unit half circle, switching at evenly spaced steps
+// +- jitter; dense reward by default; 40 steps, 2 stages, jitter 0.
 
 }  // namespace ocean::tasks

@@ -29,11 +29,12 @@ Linear<T>::Linear(int in, int out, bool last, Rng& rng, const std::string& name)
 }
 
 template <class T>
-Mlp<T>::Mlp(const std::vector<int>& widths, Activation hidden, Rng& rng, const std::string& name)
+Mlp<T>::Mlp(const std::vector<int>& widths, Activation hidden, Rng& rng, const std::string& name,
+            bool small_last)
     : hidden_(hidden) {
   if (widths.size() < 2) throw std::invalid_argument("Mlp " + name + ": needs at least 2 widths");
   for (size_t i = 0; i + 1 < widths.size(); ++i)
-    layers_.emplace_back(widths[i], widths[i + 1], i + 2 == widths.size(), rng,
+    layers_.emplace_back(widths[i], widths[i + 1], small_last && i + 2 == widths.size(), rng,
                          name + "." + std::to_string(i));
 }
 

@@ -38,7 +38,10 @@ template <class T>
 class Mlp {
  public:
   Mlp() = default;
-  Mlp(const std::vector<int>& widths, Activation hidden, Rng& rng, const std::string& name);
+  /// With `small_last` false the last layer is initialised like the hidden ones (for feature
+  /// extractors whose outputs feed other layers, e.g. the VRNN's phi_x and phi_z).
+  Mlp(const std::vector<int>& widths, Activation hidden, Rng& rng, const std::string& name,
+      bool small_last = true);
 
   /// (B, in) -> (B, out) on the tape; with `param_grad` false the weights are constants (no
   /// weight gradients are computed, gradients still flow to x).

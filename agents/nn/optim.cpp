@@ -15,6 +15,9 @@ Adam<T>::Adam(ParamList<T> params, Options options)
 }
 
 template <class T>
+Adam<T>::Adam() : Adam(ParamList<T>{}, Options{}) {}
+
+template <class T>
 void Adam<T>::step() {
   ++t_;
   const double c1 = 1.0 - std::pow(options_.beta1, t_);

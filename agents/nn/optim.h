@@ -20,6 +20,8 @@ class Adam {
     double eps = 1e-8;     // added to the denominator
   };
   Adam(ParamList<T> params, Options options);
+  /// An optimiser of no parameters (to be assigned).
+  Adam();
   /// One update from the parameters' current gradients.
   void step();
   /// Sets every parameter's gradient to zero.

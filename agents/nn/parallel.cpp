@@ -107,7 +107,9 @@ std::vector<GemmShape>* g_shapes = nullptr;
 
 }  // namespace
 
-void record_gemm_shapes(std::vector<GemmShape>* sink) { g_shapes = sink; }
+void record_gemm_shapes(std::vector<GemmShape>* sink) {
+  g_shapes = sink;
+}
 
 void set_num_threads(int n) {
   if (n < 1) n = 1;
@@ -124,7 +126,8 @@ void gemm(Matrix<T>& c, const Matrix<T>& a, bool trans_a, const Matrix<T>& b, bo
   const Eigen::Index m = trans_a ? a.cols() : a.rows();
   const Eigen::Index n = trans_b ? b.rows() : b.cols();
   if (!accumulate) c.resize(m, n);
-  if (g_shapes) g_shapes->push_back({m, n, trans_a ? a.rows() : a.cols(), trans_a, trans_b, accumulate});
+  if (g_shapes)
+    g_shapes->push_back({m, n, trans_a ? a.rows() : a.cols(), trans_a, trans_b, accumulate});
   if (trans_a && trans_b)
     product_rows<T>(c, a.transpose(), b.transpose(), accumulate);
   else if (trans_a)

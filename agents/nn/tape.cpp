@@ -401,6 +401,33 @@ Var Tape<T>::concat(std::span<const Var> parts) {
 }
 
 template <class T>
+Var Tape<T>::concat_rows(std::span<const Var> parts) {
+  if (parts.empty()) throw std::invalid_argument("concat_rows: no parts");
+  const Eigen::Index cols = value(parts[0]).cols();
+  Eigen::Index rows = 0;
+  for (Var p : parts) {
+    if (value(p).cols() != cols)
+      throw std::invalid_argument("concat_rows: parts have " + std::to_string(cols) + " and " +
+                                  std::to_string(value(p).cols()) + " columns");
+    rows += value(p).rows();
+  }
+  Node& n = push(Op::kConcatRows);
+  n.list.clear();
+  for (Var p : parts) {
+    n.list.push_back(p.id);
+    n.requires_grad = n.requires_grad || nodes_[p.id].requires_grad;
+  }
+  n.val.resize(rows, cols);
+  Eigen::Index at = 0;
+  for (Var p : parts) {
+    const M& v = value(p);
+    n.val.middleRows(at, v.rows()) = v;
+    at += v.rows();
+  }
+  return Var{size_ - 1};
+}
+
+template <class T>
 Var Tape<T>::slice_cols(Var a, Eigen::Index start, Eigen::Index count) {
   if (start < 0 || count < 0 || start + count > value(a).cols())
     throw std::invalid_argument("slice_cols: columns [" + std::to_string(start) + ", " +
@@ -698,6 +725,15 @@ void Tape<T>::backprop(int i) {
         const Eigen::Index c = value(Var{k}).cols();
         acc(k, g.middleCols(at, c));
         at += c;
+      }
+      break;
+    }
+    case Op::kConcatRows: {
+      Eigen::Index at = 0;
+      for (int k : n.list) {
+        const Eigen::Index r = value(Var{k}).rows();
+        acc(k, g.middleRows(at, r));
+        at += r;
       }
       break;
     }

@@ -116,6 +116,11 @@ class Tape {
   Var concat(std::initializer_list<Var> parts) {
     return concat(std::span(parts.begin(), parts.size()));
   }
+  /// Rows stacked in order; all parts have the same number of columns.
+  Var concat_rows(std::span<const Var> parts);
+  Var concat_rows(std::initializer_list<Var> parts) {
+    return concat_rows(std::span(parts.begin(), parts.size()));
+  }
   /// Columns [start, start + count).
   Var slice_cols(Var a, Eigen::Index start, Eigen::Index count);
   /// Rows [start, start + count).
@@ -174,7 +179,8 @@ class Tape {
     kSliceRows,
     kGather,
     kRepeat,
-    kDetach
+    kDetach,
+    kConcatRows
   };
   struct Node {
     Op op = Op::kInput;

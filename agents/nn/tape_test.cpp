@@ -80,6 +80,8 @@ INSTANTIATE_TEST_SUITE_P(
                     static const int idx[] = {3, 0, 0, 2, 3};
                     return t.gather_rows(a, idx);
                   }},
+        UnaryCase{"concat_rows", -1, 1,
+                  [](TapeD& t, Var a) { return t.concat_rows({a, t.square(a), a}); }},
         UnaryCase{"concat_self", -1, 1, [](TapeD& t, Var a) { return t.concat({a, t.tanh(a), a}); }}),
     [](const ::testing::TestParamInfo<UnaryCase>& i) { return std::string(i.param.name); });
 

@@ -1,0 +1,228 @@
+#include "ocean/ocean_agent.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ocean {
+
+using nn::Var;
+
+namespace {
+
+int context_width(const OceanAgentConfig& c) {
+  return c.obs_dim * (c.use_next_obs_in_context ? 2 : 1) + c.act_dim + 1;
+}
+
+LocalEncoderConfig local_config(LocalEncoderConfig l, const OceanAgentConfig& c) {
+  l.transition_dim = context_width(c);
+  l.lr = c.sac.lr;
+  return l;
+}
+
+SacConfig sac_config(SacConfig s, const OceanAgentConfig& c) {
+  s.obs_dim = c.obs_dim;
+  s.act_dim = c.act_dim;
+  s.latent_dim = (c.global ? c.global->sample_width() : 0) + c.local.latent.sample_width();
+  return s;
+}
+
+nn::Mlp<float> make_encoder(const OceanAgentConfig& c, Rng& rng) {
+  if (!c.global) return {};
+  std::vector<int> w{context_width(c)};
+  for (int i = 0; i < c.encoder_depth; ++i) w.push_back(c.encoder_size);
+  w.push_back(c.global->output_width());
+  return nn::Mlp<float>(w, nn::Activation::kRelu, rng, "encoder");
+}
+
+void check_finite(double v, const char* loss) {
+  if (!std::isfinite(v))
+    throw std::runtime_error(std::string("non-finite ") + loss + " (" + std::to_string(v) + ")");
+}
+
+}  // namespace
+
+OceanAgent::OceanAgent(OceanAgentConfig config, Rng& rng)
+    : config_(std::move(config)),
+      context_dim_(context_width(config_)),
+      encoder_(make_encoder(config_, rng)),
+      local_(local_config(config_.local, config_), rng),
+      sac_(sac_config(config_.sac, config_), rng) {
+  if (config_.global) encoder_adam_ = nn::Adam<float>(encoder_.params(), {.lr = config_.sac.lr});
+  obs_z_.resize(1, config_.obs_dim + sac_.config().latent_dim);
+  z_global_.setZero(1, config_.global ? config_.global->sample_width() : 0);
+  reset_belief();
+  Rng start(0);
+  local_.reset(start);
+}
+
+void OceanAgent::features(const float* obs, const float* action, float reward,
+                          const float* next_obs, float* out) const {
+  out = std::copy_n(obs, config_.obs_dim, out);
+  out = std::copy_n(action, config_.act_dim, out);
+  *out++ = reward;
+  if (config_.use_next_obs_in_context) std::copy_n(next_obs, config_.obs_dim, out);
+}
+
+void OceanAgent::reset_belief() {
+  if (config_.global) belief_ = config_.global->prior_values<float>();
+  online_.clear();
+}
+
+void OceanAgent::infer_posterior(const nn::Mat& context) {
+  if (!config_.global) return;
+  if (context.cols() != context_dim_)
+    throw std::invalid_argument("infer_posterior: context rows have " +
+                                std::to_string(context.cols()) + " columns, expected " +
+                                std::to_string(context_dim_));
+  if (context.rows() == 0) return;
+  encoder_.infer(context, outputs_);
+  infer_tape_.clear();
+  const Posterior q = config_.global->product(infer_tape_, infer_tape_.input(outputs_), 1,
+                                              int(context.rows()), config_.product);
+  belief_ = config_.global->values(infer_tape_, q);
+}
+
+void OceanAgent::infer_posterior_from_online_context() {
+  const Eigen::Index rows = Eigen::Index(online_.size()) / context_dim_;
+  if (rows > 0) infer_posterior(Eigen::Map<const nn::Mat>(online_.data(), rows, context_dim_));
+}
+
+void OceanAgent::start_trajectory(Rng& rng) {
+  if (config_.global) config_.global->sample(belief_, rng, z_global_);
+  local_.reset(rng);  // the local belief starts from the prior every episode
+  block_.clear();
+  step_ = 0;
+}
+
+void OceanAgent::act(const float* obs, bool deterministic, Rng& rng, float* action) {
+  const int O = config_.obs_dim, G = int(z_global_.cols());
+  for (int j = 0; j < O; ++j) obs_z_(0, j) = obs[j];
+  obs_z_.middleCols(O, G) = z_global_;
+  obs_z_.rightCols(local_.latent_width()) = local_.z();
+  sac_.act(obs_z_, deterministic, rng, action);
+}
+
+void OceanAgent::observe(const float* obs, const float* action, float reward, const float* next_obs,
+                         bool, Rng& rng) {
+  const size_t at = online_.size();
+  online_.resize(at + size_t(context_dim_));
+  features(obs, action, reward, next_obs, online_.data() + at);
+  const int tr = config_.local.temporal_resolution;
+  if (config_.local.input == TrInput::kBlock || (step_ + 1) % tr == 0)
+    block_.insert(block_.end(), online_.begin() + long(at), online_.end());
+  ++step_;
+  if (step_ % tr == 0) {  // the next step starts a new block: refresh the local latent
+    local_.step(block_.data(), rng);
+    block_.clear();
+  }
+}
+
+nn::ParamList<float> OceanAgent::loss_params() {
+  nn::ParamList<float> p = config_.global ? encoder_.params() : nn::ParamList<float>{};
+  for (nn::Param<float>* q : local_.params()) p.push_back(q);
+  nn::ParamList<float> all = sac_.params();  // policy, then Q1 and Q2
+  const size_t policy = 2 * size_t(config_.sac.net_depth + 1), q = policy;
+  p.insert(p.end(), all.begin() + long(policy), all.begin() + long(policy + 2 * q));
+  return p;
+}
+
+Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
+  const int T = b.tasks, L = b.trajectory_length, rows_per_task = b.rl_rows;
+  if (L <= 0 || rows_per_task % L != 0)
+    throw std::invalid_argument("OCEAN trains on whole trajectories: the batch has none");
+  const int K = rows_per_task / L, N = T * K, tr = config_.local.temporal_resolution;
+  const int S = L / tr;  // blocks consumed; entries 0..S cover every step and next step
+  nn::Tape<float>& t = tape_;
+  t.clear();
+
+  // Local encoder over every trajectory in order (backpropagation through time).
+  const TransitionBatch& rl = b.rl;
+  feats_.resize(rl.obs.rows(), context_dim_);
+  for (Eigen::Index r = 0; r < rl.obs.rows(); ++r)
+    features(&rl.obs(r, 0), &rl.act(r, 0), rl.reward(r, 0), &rl.next_obs(r, 0), &feats_(r, 0));
+  const Var feats = t.input(feats_);  // (N L, transition_dim), trajectory-major
+  std::vector<Var> inputs;
+  for (int j = 0; j < S; ++j) {
+    std::vector<Var> parts;
+    const int first = config_.local.input == TrInput::kEvery ? tr - 1 : 0;
+    for (int m = first; m < tr; ++m) {
+      index_.resize(size_t(N));
+      for (int i = 0; i < N; ++i) index_[size_t(i)] = i * L + j * tr + m;
+      parts.push_back(t.gather_rows(feats, index_));
+    }
+    inputs.push_back(parts.size() == 1 ? parts[0] : t.concat(parts));
+  }
+  if (inputs.empty())
+    throw std::invalid_argument("OCEAN: trajectories shorter than the temporal resolution");
+  const LocalEncoder::Run run = local_.run(t, inputs, rng);
+  // Step t of trajectory i uses entry floor(t / tr); its next state entry floor((t + 1) / tr).
+  index_.resize(size_t(N) * size_t(L));
+  for (int i = 0; i < N; ++i)
+    for (int s = 0; s < L; ++s) index_[size_t(i * L + s)] = std::min(s / tr, S) * N + i;
+  const Var z_local = t.gather_rows(run.entries, index_);
+  for (int i = 0; i < N; ++i)
+    for (int s = 0; s < L; ++s) index_[size_t(i * L + s)] = std::min((s + 1) / tr, S) * N + i;
+  const Var z_local_next = t.gather_rows(run.entries, index_);
+  // Local KL: per task the mean over its trajectories of sum_j KL(q_j || p_j) (eq. 6).
+  const Var kl_local = t.affine(t.sum(run.kl), 1.f / float(K));
+
+  Var z = z_local, z_next = z_local_next, kl = kl_local;
+  if (config_.global) {
+    const Var outputs = encoder_.forward(t, t.input(b.context));  // (T n, out)
+    const Posterior q = config_.global->product(t, outputs, T, b.context_rows, config_.product);
+    const Var kl_global = t.sum(config_.global->kl_to_prior(t, q));  // sum over tasks
+    const Var z_global = t.repeat_rows(config_.global->sample(t, q, rng), rows_per_task);
+    z = t.concat({z_global, z_local});
+    z_next = t.concat({z_global, z_local_next});
+    kl = t.add(kl_global, kl_local);
+    stats["kl_global"] = t.scalar(kl_global) / T;
+  }
+  stats["kl_local"] = t.scalar(kl_local) / T;
+  // Paper eq. 7: critic loss + kl_lambda (global KL + local KL).
+  z_ = z;
+  const Var qf = sac_.critic_loss(t, rl, z, z_next, rng, stats);
+  stats["kl"] = t.scalar(kl) / T;
+  return t.add(qf, t.affine(kl, float(config_.kl_lambda)));
+}
+
+TrainStats OceanAgent::train(const MetaBatch& batch, Rng& rng) {
+  TrainStats stats;
+  const Var loss = record_loss(batch, rng, stats);
+  check_finite(stats["qf_loss"], "qf_loss");
+  check_finite(stats["kl"], "kl");
+  if (config_.global) encoder_adam_.zero_grad();
+  local_.adam().zero_grad();
+  sac_.zero_critic_grads();
+  tape_.backward(loss);
+  const double clip = config_.sac.max_grad_norm;
+  if (config_.global) {
+    if (clip > 0) nn::clip_grad_norm(encoder_adam_.params(), clip);
+    encoder_adam_.step();
+  }
+  if (clip > 0) nn::clip_grad_norm(local_.adam().params(), clip);
+  local_.adam().step();
+  sac_.step_critics();
+  // V (or alpha) and the policy see the critic's z for s, detached.
+  sac_.actor_step(batch.rl, tape_.value(z_), rng, stats);
+  return stats;
+}
+
+void OceanAgent::save(BinaryWriter& out) const {
+  if (config_.global) {
+    put_params(out, const_cast<nn::Mlp<float>&>(encoder_).params());
+    put_adam(out, encoder_adam_);
+  }
+  local_.save(out);
+  sac_.save(out);
+}
+
+void OceanAgent::load(BinaryReader& in) {
+  if (config_.global) {
+    get_params(in, encoder_.params());
+    get_adam(in, encoder_adam_);
+  }
+  local_.load(in);
+  sac_.load(in);
+}
+
+}  // namespace ocean
