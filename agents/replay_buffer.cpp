@@ -11,6 +11,7 @@ void TransitionBatch::resize(int rows, int obs_dim, int act_dim) {
   reward.resize(rows, 1);
   next_obs.resize(rows, obs_dim);
   terminal.resize(rows, 1);
+  task_reward.resize(rows, 1);
 }
 
 ReplayBuffer::ReplayBuffer(int obs_dim, int act_dim, size_t capacity)
@@ -19,19 +20,21 @@ ReplayBuffer::ReplayBuffer(int obs_dim, int act_dim, size_t capacity)
 }
 
 void ReplayBuffer::add(const float* obs, const float* act, float reward, const float* next_obs,
-                       bool terminal, bool end_of_trajectory) {
+                       bool terminal, bool end_of_trajectory, float task_reward) {
   const size_t i = next_;
   if (size_ < capacity_ && i == obs_.size() / obs_dim_) {  // still growing
     obs_.insert(obs_.end(), obs, obs + obs_dim_);
     act_.insert(act_.end(), act, act + act_dim_);
     next_obs_.insert(next_obs_.end(), next_obs, next_obs + obs_dim_);
     reward_.push_back(reward);
+    task_reward_.push_back(task_reward);
     terminal_.push_back(terminal ? 1.f : 0.f);
   } else {
     std::copy(obs, obs + obs_dim_, obs_.begin() + i * obs_dim_);
     std::copy(act, act + act_dim_, act_.begin() + i * act_dim_);
     std::copy(next_obs, next_obs + obs_dim_, next_obs_.begin() + i * obs_dim_);
     reward_[i] = reward;
+    task_reward_[i] = task_reward;
     terminal_[i] = terminal ? 1.f : 0.f;
     // Overwriting the first transition of the oldest trajectory drops it.
     if (!trajectories_.empty() && trajectories_.front().start == i) trajectories_.pop_front();
@@ -50,6 +53,7 @@ void ReplayBuffer::clear() {
   obs_.clear();
   act_.clear();
   reward_.clear();
+  task_reward_.clear();
   next_obs_.clear();
   terminal_.clear();
   trajectories_.clear();
@@ -61,6 +65,7 @@ void ReplayBuffer::copy_transition(size_t i, TransitionBatch& out, int row) cons
   out.act.row(row) = Eigen::Map<const Eigen::RowVectorXf>(&act_[i * act_dim_], act_dim_);
   out.next_obs.row(row) = Eigen::Map<const Eigen::RowVectorXf>(&next_obs_[i * obs_dim_], obs_dim_);
   out.reward(row, 0) = reward_[i];
+  out.task_reward(row, 0) = task_reward_[i];
   out.terminal(row, 0) = terminal_[i];
 }
 
@@ -92,7 +97,7 @@ void ReplayBuffer::write_context(size_t i, bool with_next_obs, nn::Mat& out, int
   float* dst = &out(row, 0);
   dst = std::copy_n(&obs_[i * obs_dim_], obs_dim_, dst);
   dst = std::copy_n(&act_[i * act_dim_], act_dim_, dst);
-  *dst++ = reward_[i];
+  *dst++ = task_reward_[i];
   if (with_next_obs) std::copy_n(&next_obs_[i * obs_dim_], obs_dim_, dst);
 }
 
@@ -124,6 +129,7 @@ void ReplayBuffer::save(BinaryWriter& out) const {
   out.put_vector(obs_);
   out.put_vector(act_);
   out.put_vector(reward_);
+  out.put_vector(task_reward_);
   out.put_vector(next_obs_);
   out.put_vector(terminal_);
   out.put<uint64_t>(trajectories_.size());
@@ -146,6 +152,7 @@ void ReplayBuffer::load(BinaryReader& in) {
   in.get_vector(b.obs_, "replay observations");
   in.get_vector(b.act_, "replay actions");
   in.get_vector(b.reward_, "replay rewards");
+  in.get_vector(b.task_reward_, "replay task rewards");
   in.get_vector(b.next_obs_, "replay next observations");
   in.get_vector(b.terminal_, "replay terminals");
   const uint64_t n = in.get<uint64_t>("replay trajectories");

@@ -18,6 +18,7 @@ namespace ocean {
 /// next_obs (B, obs_dim), terminal (B, 1; 1 when the episode ended in a terminal state).
 struct TransitionBatch {
   nn::Mat obs, act, reward, next_obs, terminal;
+  nn::Mat task_reward;  // (B, 1): the task's own reward (context features; see ReplayBuffer::add)
   /// Sizes every matrix for `rows` rows (no allocation when the shape is unchanged).
   void resize(int rows, int obs_dim, int act_dim);
 };
@@ -27,9 +28,17 @@ class ReplayBuffer {
   /// Room for `capacity` transitions (allocated as it fills, never beyond capacity).
   ReplayBuffer(int obs_dim, int act_dim, size_t capacity);
 
-  /// Appends one transition to the open trajectory; `end_of_trajectory` closes it.
+  /// Appends one transition to the open trajectory; `end_of_trajectory` closes it. `reward` is
+  /// what the RL learner trains on; `task_reward` the task's own reward, which context rows
+  /// carry (they differ when a sparse task trains on a dense shaping, as PEARL's sparse point
+  /// robot does).
   void add(const float* obs, const float* act, float reward, const float* next_obs, bool terminal,
-           bool end_of_trajectory);
+           bool end_of_trajectory, float task_reward);
+  /// add() with task_reward = reward.
+  void add(const float* obs, const float* act, float reward, const float* next_obs, bool terminal,
+           bool end_of_trajectory) {
+    add(obs, act, reward, next_obs, terminal, end_of_trajectory, reward);
+  }
   /// Forgets everything (keeps the memory).
   void clear();
 
@@ -46,7 +55,7 @@ class ReplayBuffer {
   /// replacement among the stored ones of that length, in order, into rows
   /// [row, row + n * length) of out. Throws std::logic_error if none has that length.
   void sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out, int row) const;
-  /// Writes `n` context rows [obs, act, reward] (plus next_obs when `with_next_obs`) drawn
+  /// Writes `n` context rows [obs, act, task reward] (plus next_obs when `with_next_obs`) drawn
   /// uniformly with replacement into rows [row, row + n) of out, whose width must match.
   void sample_context(Rng& rng, int n, bool with_next_obs, nn::Mat& out, int row) const;
   /// Writes the most recent `n` transitions (oldest first) as context rows, for online
@@ -76,7 +85,7 @@ class ReplayBuffer {
   size_t capacity_;
   size_t next_ = 0, size_ = 0;               // ring write position and fill
   size_t open_start_ = 0, open_length_ = 0;  // the trajectory being written
-  std::vector<float> obs_, act_, reward_, next_obs_, terminal_;
+  std::vector<float> obs_, act_, reward_, next_obs_, terminal_, task_reward_;
   std::deque<Span> trajectories_;
 };
 

@@ -146,8 +146,13 @@ Trainer::Rollout Trainer::rollout(tasks::Env& env, bool deterministic, Rng& rng,
     const tasks::StepResult s = env.step(act_.data(), next_obs_.data());
     const bool last = s.terminated || s.truncated || t + 1 == max_path_;
     agent_->observe(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, rng);
-    if (rl) rl->add(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, last);
-    if (enc) enc->add(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, last);
+    // The RL learner trains on the shaped reward; context rows carry the task's reward.
+    if (rl)
+      rl->add(obs_.data(), act_.data(), s.shaped_reward, next_obs_.data(), s.terminated, last,
+              s.reward);
+    if (enc)
+      enc->add(obs_.data(), act_.data(), s.shaped_reward, next_obs_.data(), s.terminated, last,
+               s.reward);
     r.ret += s.reward;
     ++r.steps;
     std::swap(obs_, next_obs_);

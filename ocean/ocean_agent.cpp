@@ -139,7 +139,7 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
   const TransitionBatch& rl = b.rl;
   feats_.resize(rl.obs.rows(), context_dim_);
   for (Eigen::Index r = 0; r < rl.obs.rows(); ++r)
-    features(&rl.obs(r, 0), &rl.act(r, 0), rl.reward(r, 0), &rl.next_obs(r, 0), &feats_(r, 0));
+    features(&rl.obs(r, 0), &rl.act(r, 0), rl.task_reward(r, 0), &rl.next_obs(r, 0), &feats_(r, 0));
   const Var feats = t.input(feats_);  // (N L, transition_dim), trajectory-major
   std::vector<Var> inputs;
   for (int j = 0; j < S; ++j) {

@@ -36,7 +36,8 @@ MetaBatch trajectory_batch(int tasks, int length, uint64_t seed) {
   b.context.resize(tasks * 4, 5);
   b.rl.resize(tasks * length, 2, 2);
   Rng rng(seed);
-  for (nn::Mat* m : {&b.context, &b.rl.obs, &b.rl.act, &b.rl.reward, &b.rl.next_obs})
+  for (nn::Mat* m :
+       {&b.context, &b.rl.obs, &b.rl.act, &b.rl.reward, &b.rl.next_obs, &b.rl.task_reward})
     for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = float(rng.uniform(-1, 1));
   b.rl.terminal.setZero();
   return b;
@@ -120,6 +121,7 @@ TEST(OceanAgent, LocalLatentAtStepTIgnoresLaterTransitions) {
   const int t0 = 5;  // change every transition at steps >= t0
   batch.rl.obs.bottomRows(8 - t0).array() += 1.f;
   batch.rl.reward.bottomRows(8 - t0).array() -= 2.f;
+  batch.rl.task_reward.bottomRows(8 - t0).array() -= 2.f;
   batch.rl.next_obs.bottomRows(8 - t0).array() += 1.f;
   const nn::Mat b = z_rows();
   EXPECT_EQ(a.topRows(t0 + 1), b.topRows(t0 + 1));  // steps 0..t0 unchanged

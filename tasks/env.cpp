@@ -58,6 +58,8 @@ StepResult Env::step(const float* action, float* obs) {
   ++schedule_step_;
   StepResult result;
   result.reward = static_cast<float>(t.reward);
+  result.shaped_reward =
+      std::isnan(t.shaped_reward) ? result.reward : static_cast<float>(t.shaped_reward);
   result.terminated = t.terminated;
   result.truncated = !t.terminated && episode_step_ >= dims_.max_steps;
   running_ = !result.terminated && !result.truncated;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -29,7 +30,10 @@ struct EnvDims {
 
 // What one step returns.
 struct StepResult {
-  float reward = 0;         // the task's reward for this transition
+  float reward = 0;         // the task's reward for this transition (returns are sums of it)
+  float shaped_reward = 0;  // what an RL learner trains on: the reward, or a dense shaping of
+                            // it (PEARL's sparse point robot trains SAC on the dense distance
+                            // and infers the task from the sparse reward)
   bool terminated = false;  // the new state is terminal (e.g. the humanoid fell)
   bool truncated = false;   // the episode reached max_steps without a terminal state
 };
@@ -47,6 +51,7 @@ struct EnvInfo {
 struct Transition {
   double reward = 0;
   bool terminated = false;
+  double shaped_reward = std::numeric_limits<double>::quiet_NaN();  // NaN: the reward itself
 };
 
 // One environment for one task.

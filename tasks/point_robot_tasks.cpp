@@ -28,7 +28,8 @@ class PointRobotFamily final : public Family {
       for (int i = 0; i < n; ++i) {
         std::vector<std::vector<double>> goals;
         for (int k = 0; k < config_.stages.stages; ++k) {
-          const double a = std::numbers::pi * rng.uniform();
+          const double a = config_.left_right ? std::numbers::pi * double(rng.below(2))
+                                              : std::numbers::pi * rng.uniform();
           goals.push_back({std::cos(a), std::sin(a)});
         }
         Task task = make_task(std::move(goals),
@@ -68,14 +69,25 @@ std::unique_ptr<Family> make_family(std::string name, const nlohmann::json& para
                                     PointRobotConfig config) {
   ParamReader reader(name, params);
   config.sparse = reader.boolean("sparse", config.sparse);
+  config.dense_shaping = reader.boolean("dense_shaping", config.dense_shaping);
   config.goal_radius = reader.number("goal_radius", config.goal_radius, 0, 10);
   if (config.goals == PointGoals::kDirichlet) {
     config.alpha = reader.number("alpha", config.alpha, 1e-3, 1e3);
   }
   const bool multi = config.goals == PointGoals::kMultiGoal;
   const CommonParams common = read_common(reader, {80, 20, multi ? 40 : 20, true});
-  if (multi) config.stages = read_stages(reader, {2, 0.0}, common.max_steps);
+  if (multi) {
+    config.stages = read_stages(reader, {2, 0.0}, common.max_steps);
+    config.left_right = reader.boolean("left_right", false);
+  }
   return std::make_unique<PointRobotFamily>(std::move(name), reader, config, common);
+}
+
+PointRobotConfig point_config(PointGoals goals, bool sparse) {
+  PointRobotConfig c;
+  c.goals = goals;
+  c.sparse = sparse;
+  return c;
 }
 
 }  // namespace
@@ -97,9 +109,12 @@ Transition PointRobotEnv::advance(const double* action, std::span<const double> 
   robot_.step(move);
   write_obs(obs);
   const double* position = robot_.position().data();
-  return {config_.sparse ? point_sparse_reward(position, goal.data(), config_.goal_radius)
-                         : point_dense_reward(position, goal.data()),
-          false};
+  const double dense = point_dense_reward(position, goal.data());
+  if (!config_.sparse) return {dense, false};
+  // Sparse: the task's reward (returns, task inference) is sparse; with dense_shaping the RL
+  // learner trains on the dense distance, as PEARL's sparse point robot does.
+  const double sparse = point_sparse_reward(position, goal.data(), config_.goal_radius);
+  return {sparse, false, config_.dense_shaping ? dense : sparse};
 }
 
 void PointRobotEnv::write_obs(float* obs) const {
@@ -108,16 +123,15 @@ void PointRobotEnv::write_obs(float* obs) const {
 }
 
 std::unique_ptr<Family> make_point_robot_family(const nlohmann::json& params) {
-  return make_family("point-robot", params, {PointGoals::kHalfCircle, false, 0.2, 0.2, {}});
+  return make_family("point-robot", params, point_config(PointGoals::kHalfCircle, false));
 }
 
 std::unique_ptr<Family> make_point_robot_dirichlet_family(const nlohmann::json& params) {
-  return make_family("point-robot-dirichlet", params, {PointGoals::kDirichlet, true, 0.2, 0.2, {}});
+  return make_family("point-robot-dirichlet", params, point_config(PointGoals::kDirichlet, true));
 }
 
 std::unique_ptr<Family> make_point_robot_multi_goal_family(const nlohmann::json& params) {
-  return make_family("point-robot-multi-goal", params,
-                     {PointGoals::kMultiGoal, false, 0.2, 0.2, {}});
+  return make_family("point-robot-multi-goal", params, point_config(PointGoals::kMultiGoal, false));
 }
 
 }  // namespace ocean::tasks

@@ -24,9 +24,11 @@ enum class PointGoals {
 struct PointRobotConfig {
   PointGoals goals = PointGoals::kHalfCircle;  // goal placement
   bool sparse = false;                         // sparse reward (within goal_radius) or dense
+  bool dense_shaping = true;                   // sparse: RL trains on the dense reward (PEARL)
   double goal_radius = 0.2;                    // sparse reward radius, m
   double alpha = 0.2;                          // Beta(alpha, alpha) of the Dirichlet goals
   StageParams stages;                          // multi-goal: goals per task and jitter
+  bool left_right = false;                     // multi-goal: goals (+-1, 0) only (any order)
 };
 
 // One point robot on one task; observation and reward as in the file comment.
@@ -56,6 +58,7 @@ std::unique_ptr<Family> make_point_robot_dirichlet_family(const nlohmann::json& 
 std::unique_ptr<Family> make_point_robot_multi_goal_family(const nlohmann::json& params);
 // "point-robot-multi-goal": a multi-stage point robot (a small test bed for local inference):
 // `stages` goals at angles U(0, pi) on the unit half circle, switching at evenly spaced steps
-// +- jitter; dense reward by default; 40 steps, 2 stages, jitter 0.
+// +- jitter; dense reward by default; 40 steps, 2 stages, jitter 0. With "left_right": true
+// every goal is (1, 0) or (-1, 0), a point-robot analogue of cheetah-multi-direc.
 
 }  // namespace ocean::tasks
