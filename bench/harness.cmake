@@ -6,3 +6,4 @@ add_library(ocean_harness
 target_link_libraries(ocean_harness PUBLIC ocean_context ocean_agent ocean_tasks nlohmann_json::nlohmann_json)
 ocean_add_test(config_test ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp ocean_harness)
 ocean_add_test(trainer_test ${CMAKE_CURRENT_LIST_DIR}/trainer_test.cpp ocean_harness)
+ocean_add_test(ocean_vs_pearl_test ${CMAKE_CURRENT_LIST_DIR}/ocean_vs_pearl_test.cpp ocean_harness)
