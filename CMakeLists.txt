@@ -54,3 +54,11 @@ add_subdirectory(sim)
 add_subdirectory(tasks)
 add_subdirectory(ocean)
 add_subdirectory(bench)
+
+if(OCEAN_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME results_plot_test
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/results/plot_test.py)
+  endif()
+endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job on its embedded default: installs what is missing, builds, and runs it.
-# For now: the neural-network core benchmark with its summary table.
+# The main job on its embedded default: installs what is missing, builds, and meta-trains PEARL
+# on the dense point robot (results/presets/quickstart.json, about 2 minutes on one core), then
+# prints the test-task returns by trajectory index. Extra arguments are key=value overrides.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-./build/bench/bench_nn --benchmark_min_time=0.2 "$@"
+./build/bench/ocean train results/presets/quickstart.json "$@"
