@@ -3,33 +3,12 @@
 // executable interposes malloc and friends to count every heap allocation.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstddef>
 #include <random>
 
+#include "agents/nn/count_allocations.h"
 #include "sim/half_cheetah.h"
 #include "sim/point_robot.h"
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-
-static std::atomic<long> g_allocations{0};
-
-void* malloc(size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
 
 namespace ocean::sim {
 namespace {
@@ -47,9 +26,9 @@ TEST(Sim2dSteadyState, CheetahStepAllocatesNothing) {
     }
   };
   run(5000);  // Box2D's block allocator grows its pools for contacts while warming up
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   run(5000);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::allocations() - before, 0);
 }
 
 TEST(Sim2dSteadyState, PointRobotStepAllocatesNothing) {
@@ -65,9 +44,9 @@ TEST(Sim2dSteadyState, PointRobotStepAllocatesNothing) {
     }
   };
   run(100);
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   run(20000);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::allocations() - before, 0);
 }
 
 }  // namespace

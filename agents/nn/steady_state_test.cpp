@@ -3,44 +3,11 @@
 // interposes malloc and friends to count every heap allocation, Eigen's included.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstddef>
 
+#include "agents/nn/count_allocations.h"
 #include "agents/nn/layers.h"
 #include "agents/nn/optim.h"
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-
-static std::atomic<long> g_allocations{0};
-
-void* malloc(size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t align, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, n);
-}
-void* aligned_alloc(size_t align, size_t n) {
-  return memalign(align, n);
-}
-int posix_memalign(void** out, size_t align, size_t n) {
-  *out = memalign(align, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-}
 
 namespace ocean::nn {
 namespace {
@@ -66,9 +33,9 @@ long allocations_of_third_step(int threads) {
   Step s;
   s.run();
   s.run();
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   s.run();
-  const long after = g_allocations.load();
+  const long after = testing::allocations();
   set_num_threads(1);
   return after - before;
 }
@@ -82,10 +49,10 @@ TEST(SteadyState, TrainingStepAllocatesNothingOnTwoThreads) {
 }
 
 TEST(SteadyState, CounterSeesAllocations) {  // the test above could fail: the counter works
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   Mat m(100, 100);
   m.setZero();
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(testing::allocations() - before, 0);
   EXPECT_EQ(m.sum(), 0.f);
 }
 
@@ -94,9 +61,9 @@ TEST(SteadyState, BatchOneInferenceAllocatesNothing) {
   Mlp<float> mlp({31, 300, 300, 300, 1}, Activation::kRelu, rng, "pi");
   Mat x = Mat::Ones(1, 31), y;
   mlp.infer(x, y);
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   mlp.infer(x, y);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::allocations() - before, 0);
 }
 
 }  // namespace
