@@ -127,6 +127,8 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir) {
 std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
   namespace fs = std::filesystem;
   const fs::path p(checkpoint);
+  if (!fs::exists(p))
+    throw std::runtime_error(checkpoint + ": no such checkpoint file or run folder");
   const fs::path dir = fs::is_directory(p) ? p : p.parent_path();
   const fs::path ckpt = fs::is_directory(p) ? p / "checkpoint.bin" : p;
   Config c = load_config((dir / "config.json").string());
