@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/rate_reporter.h"
 #include "sim/half_cheetah.h"
 #include "sim/point_robot.h"
 
@@ -138,28 +139,12 @@ void BM_MuJoCoHalfCheetah(benchmark::State& state) {
 BENCHMARK(BM_MuJoCoHalfCheetah);
 #endif
 
-// Console output as usual, and each benchmark's items per second kept for the summary.
-class RateReporter : public benchmark::ConsoleReporter {
- public:
-  RateReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      const auto rate = run.counters.find("items_per_second");
-      if (run.run_type == Run::RT_Iteration && rate != run.counters.end()) {
-        rates[run.benchmark_name()] = rate->second;
-      }
-    }
-  }
-  std::map<std::string, double> rates;  // benchmark name -> env steps per second
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RateReporter reporter;
+  ocean::bench::RateReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   const auto& r = reporter.rates;
