@@ -10,6 +10,7 @@
 #include "agents/nn/layers.h"
 #include "agents/nn/optim.h"
 #include "agents/sac/sac.h"
+#include "ocean/global_encoder.h"
 #include "ocean/latent_space.h"
 
 namespace ocean {
@@ -47,19 +48,17 @@ class ContextAgent : public MetaAgent {
   /// The z the next action uses (1, latent width).
   const nn::Mat& z() const { return z_; }
   /// The current belief's parameters.
-  const PosteriorValue<float>& belief() const { return belief_; }
+  const PosteriorValue<float>& belief() const { return global_.belief(); }
   Sac& sac() { return sac_; }
 
  private:
   ContextAgentConfig config_;
   int context_dim_;
-  nn::Mlp<float> encoder_;
-  nn::Adam<float> encoder_adam_;
+  GlobalEncoder global_;
   Sac sac_;
-  PosteriorValue<float> belief_;
-  nn::Mat z_, obs_z_, outputs_;
-  std::vector<float> online_;  // (rows, context_dim) context gathered by observe()
-  nn::Tape<float> tape_, infer_tape_;
+  nn::Mat z_, obs_z_;
+  std::vector<float> row_;  // one context row
+  nn::Tape<float> tape_;
 };
 
 }  // namespace ocean

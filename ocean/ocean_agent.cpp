@@ -10,7 +10,7 @@ using nn::Var;
 namespace {
 
 int context_width(const OceanAgentConfig& c) {
-  return c.obs_dim * (c.use_next_obs_in_context ? 2 : 1) + c.act_dim + 1;
+  return ocean::context_width(c.obs_dim, c.act_dim, c.use_next_obs_in_context);
 }
 
 LocalEncoderConfig local_config(LocalEncoderConfig l, const OceanAgentConfig& c) {
@@ -26,14 +26,11 @@ SacConfig sac_config(SacConfig s, const OceanAgentConfig& c) {
   return s;
 }
 
-nn::Mlp<float> make_encoder(const OceanAgentConfig& c, Rng& rng) {
-  if (!c.global) return {};
-  std::vector<int> w{context_width(c)};
-  for (int i = 0; i < c.encoder_depth; ++i) w.push_back(c.encoder_size);
-  w.push_back(c.global->output_width());
-  return nn::Mlp<float>(w, nn::Activation::kRelu, rng, "encoder");
+std::optional<GlobalEncoder> make_global(const OceanAgentConfig& c, Rng& rng) {
+  if (!c.global) return std::nullopt;
+  return GlobalEncoder(*c.global, c.product, context_width(c), c.encoder_size, c.encoder_depth,
+                       c.sac.lr, rng);
 }
-
 void check_finite(double v, const char* loss) {
   if (!std::isfinite(v))
     throw std::runtime_error(std::string("non-finite ") + loss + " (" + std::to_string(v) + ")");
@@ -44,10 +41,10 @@ void check_finite(double v, const char* loss) {
 OceanAgent::OceanAgent(OceanAgentConfig config, Rng& rng)
     : config_(std::move(config)),
       context_dim_(context_width(config_)),
-      encoder_(make_encoder(config_, rng)),
+      global_(make_global(config_, rng)),
       local_(local_config(config_.local, config_), rng),
       sac_(sac_config(config_.sac, config_), rng) {
-  if (config_.global) encoder_adam_ = nn::Adam<float>(encoder_.params(), {.lr = config_.sac.lr});
+  row_.resize(size_t(context_dim_));
   obs_z_.resize(1, config_.obs_dim + sac_.config().latent_dim);
   z_global_.setZero(1, config_.global ? config_.global->sample_width() : 0);
   reset_belief();
@@ -55,40 +52,20 @@ OceanAgent::OceanAgent(OceanAgentConfig config, Rng& rng)
   local_.reset(start);
 }
 
-void OceanAgent::features(const float* obs, const float* action, float reward,
-                          const float* next_obs, float* out) const {
-  out = std::copy_n(obs, config_.obs_dim, out);
-  out = std::copy_n(action, config_.act_dim, out);
-  *out++ = reward;
-  if (config_.use_next_obs_in_context) std::copy_n(next_obs, config_.obs_dim, out);
-}
-
 void OceanAgent::reset_belief() {
-  if (config_.global) belief_ = config_.global->prior_values<float>();
-  online_.clear();
+  if (global_) global_->reset();
 }
 
 void OceanAgent::infer_posterior(const nn::Mat& context) {
-  if (!config_.global) return;
-  if (context.cols() != context_dim_)
-    throw std::invalid_argument("infer_posterior: context rows have " +
-                                std::to_string(context.cols()) + " columns, expected " +
-                                std::to_string(context_dim_));
-  if (context.rows() == 0) return;
-  encoder_.infer(context, outputs_);
-  infer_tape_.clear();
-  const Posterior q = config_.global->product(infer_tape_, infer_tape_.input(outputs_), 1,
-                                              int(context.rows()), config_.product);
-  belief_ = config_.global->values(infer_tape_, q);
+  if (global_) global_->infer(context);
 }
 
 void OceanAgent::infer_posterior_from_online_context() {
-  const Eigen::Index rows = Eigen::Index(online_.size()) / context_dim_;
-  if (rows > 0) infer_posterior(Eigen::Map<const nn::Mat>(online_.data(), rows, context_dim_));
+  if (global_) global_->infer_online();
 }
 
 void OceanAgent::start_trajectory(Rng& rng) {
-  if (config_.global) config_.global->sample(belief_, rng, z_global_);
+  if (global_) global_->sample(rng, z_global_);
   local_.reset(rng);  // the local belief starts from the prior every episode
   block_.clear();
   step_ = 0;
@@ -104,12 +81,12 @@ void OceanAgent::act(const float* obs, bool deterministic, Rng& rng, float* acti
 
 void OceanAgent::observe(const float* obs, const float* action, float reward, const float* next_obs,
                          bool, Rng& rng) {
-  const size_t at = online_.size();
-  online_.resize(at + size_t(context_dim_));
-  features(obs, action, reward, next_obs, online_.data() + at);
+  write_context_row(obs, action, reward, next_obs, config_.obs_dim, config_.act_dim,
+                    config_.use_next_obs_in_context, row_.data());
+  if (global_) global_->observe(row_.data());
   const int tr = config_.local.temporal_resolution;
   if (config_.local.input == TrInput::kBlock || (step_ + 1) % tr == 0)
-    block_.insert(block_.end(), online_.begin() + long(at), online_.end());
+    block_.insert(block_.end(), row_.begin(), row_.end());
   ++step_;
   if (step_ % tr == 0) {  // the next step starts a new block: refresh the local latent
     local_.step(block_.data(), rng);
@@ -118,7 +95,7 @@ void OceanAgent::observe(const float* obs, const float* action, float reward, co
 }
 
 nn::ParamList<float> OceanAgent::loss_params() {
-  nn::ParamList<float> p = config_.global ? encoder_.params() : nn::ParamList<float>{};
+  nn::ParamList<float> p = global_ ? global_->params() : nn::ParamList<float>{};
   for (nn::Param<float>* q : local_.params()) p.push_back(q);
   nn::ParamList<float> all = sac_.params();  // policy, then Q1 and Q2
   const size_t policy = 2 * size_t(config_.sac.net_depth + 1), q = policy;
@@ -139,7 +116,9 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
   const TransitionBatch& rl = b.rl;
   feats_.resize(rl.obs.rows(), context_dim_);
   for (Eigen::Index r = 0; r < rl.obs.rows(); ++r)
-    features(&rl.obs(r, 0), &rl.act(r, 0), rl.task_reward(r, 0), &rl.next_obs(r, 0), &feats_(r, 0));
+    write_context_row(&rl.obs(r, 0), &rl.act(r, 0), rl.task_reward(r, 0), &rl.next_obs(r, 0),
+                      config_.obs_dim, config_.act_dim, config_.use_next_obs_in_context,
+                      &feats_(r, 0));
   const Var feats = t.input(feats_);  // (N L, transition_dim), trajectory-major
   std::vector<Var> inputs;
   for (int j = 0; j < S; ++j) {
@@ -167,11 +146,10 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
   const Var kl_local = t.affine(t.sum(run.kl), 1.f / float(K));
 
   Var z = z_local, z_next = z_local_next, kl = kl_local;
-  if (config_.global) {
-    const Var outputs = encoder_.forward(t, t.input(b.context));  // (T n, out)
-    const Posterior q = config_.global->product(t, outputs, T, b.context_rows, config_.product);
-    const Var kl_global = t.sum(config_.global->kl_to_prior(t, q));  // sum over tasks
-    const Var z_global = t.repeat_rows(config_.global->sample(t, q, rng), rows_per_task);
+  if (global_) {
+    const GlobalEncoder::Posteriors g = global_->posteriors(t, b.context, T, b.context_rows);
+    const Var kl_global = g.kl;  // sum over tasks
+    const Var z_global = t.repeat_rows(global_->space().sample(t, g.q, rng), rows_per_task);
     z = t.concat({z_global, z_local});
     z_next = t.concat({z_global, z_local_next});
     kl = t.add(kl_global, kl_local);
@@ -190,15 +168,12 @@ TrainStats OceanAgent::train(const MetaBatch& batch, Rng& rng) {
   const Var loss = record_loss(batch, rng, stats);
   check_finite(stats["qf_loss"], "qf_loss");
   check_finite(stats["kl"], "kl");
-  if (config_.global) encoder_adam_.zero_grad();
+  if (global_) global_->zero_grad();
   local_.adam().zero_grad();
   sac_.zero_critic_grads();
   tape_.backward(loss);
   const double clip = config_.sac.max_grad_norm;
-  if (config_.global) {
-    if (clip > 0) nn::clip_grad_norm(encoder_adam_.params(), clip);
-    encoder_adam_.step();
-  }
+  if (global_) global_->step(clip);
   if (clip > 0) nn::clip_grad_norm(local_.adam().params(), clip);
   local_.adam().step();
   sac_.step_critics();
@@ -208,19 +183,13 @@ TrainStats OceanAgent::train(const MetaBatch& batch, Rng& rng) {
 }
 
 void OceanAgent::save(BinaryWriter& out) const {
-  if (config_.global) {
-    put_params(out, const_cast<nn::Mlp<float>&>(encoder_).params());
-    put_adam(out, encoder_adam_);
-  }
+  if (global_) global_->save(out);
   local_.save(out);
   sac_.save(out);
 }
 
 void OceanAgent::load(BinaryReader& in) {
-  if (config_.global) {
-    get_params(in, encoder_.params());
-    get_adam(in, encoder_adam_);
-  }
+  if (global_) global_->load(in);
   local_.load(in);
   sac_.load(in);
 }

@@ -11,6 +11,7 @@
 
 #include "agents/meta_agent.h"
 #include "agents/sac/sac.h"
+#include "ocean/global_encoder.h"
 #include "ocean/latent_space.h"
 #include "ocean/local_encoder.h"
 
@@ -56,26 +57,22 @@ class OceanAgent : public MetaAgent {
   const nn::Mat& z_global() const { return z_global_; }
   const nn::Mat& z_local() const { return local_.z(); }
   LocalEncoder& local() { return local_; }
-  std::optional<LatentSpace>& global_space() { return config_.global; }
+  /// The global latent space in use (null for OCEAN w/o Global).
+  LatentSpace* global_space() { return global_ ? &global_->space() : nullptr; }
 
  private:
-  void features(const float* obs, const float* action, float reward, const float* next_obs,
-                float* out) const;
-
   OceanAgentConfig config_;
   int context_dim_;
-  nn::Mlp<float> encoder_;
-  nn::Adam<float> encoder_adam_;
+  std::optional<GlobalEncoder> global_;
   LocalEncoder local_;
   Sac sac_;
-  PosteriorValue<float> belief_;
-  nn::Mat z_global_, obs_z_, outputs_, feats_;
-  std::vector<float> online_;  // (rows, context_dim): context for the global posterior
-  std::vector<float> block_;   // the transitions of the current tr-block
-  int step_ = 0;               // steps into the current trajectory
-  std::vector<int> index_;     // gather indices for training
-  nn::Var z_;                  // the critic's z for s on tape_ (T B, latent)
-  nn::Tape<float> tape_, infer_tape_;
+  nn::Mat z_global_, obs_z_, feats_;
+  std::vector<float> row_;    // the last transition's context row
+  std::vector<float> block_;  // the transitions of the current tr-block
+  int step_ = 0;              // steps into the current trajectory
+  std::vector<int> index_;    // gather indices for training
+  nn::Var z_;                 // the critic's z for s on tape_ (T B, latent)
+  nn::Tape<float> tape_;
 };
 
 }  // namespace ocean

@@ -1,0 +1,80 @@
+#pragma once
+// The global context encoder shared by PEARL and OCEAN (paper Sec. 3.1; REFERENCE.md section
+// 3): a per-context MLP, a product of experts over a task's contexts, and the current belief
+// with the context gathered online during a rollout.
+
+#include <algorithm>
+#include <vector>
+
+#include "agents/binary_io.h"
+#include "agents/nn/layers.h"
+#include "agents/nn/optim.h"
+#include "ocean/latent_space.h"
+
+namespace ocean {
+
+/// Width of a context row [s, a, r] or [s, a, r, s'].
+inline int context_width(int obs_dim, int act_dim, bool with_next_obs) {
+  return obs_dim * (with_next_obs ? 2 : 1) + act_dim + 1;
+}
+
+/// Writes one context row [obs, action, reward(, next_obs)] into out (context_width floats).
+inline void write_context_row(const float* obs, const float* action, float reward,
+                              const float* next_obs, int obs_dim, int act_dim, bool with_next_obs,
+                              float* out) {
+  out = std::copy_n(obs, obs_dim, out);
+  out = std::copy_n(action, act_dim, out);
+  *out++ = reward;
+  if (with_next_obs) std::copy_n(next_obs, obs_dim, out);
+}
+
+class GlobalEncoder {
+ public:
+  /// The encoder MLP {context_dim, size x depth, space outputs} is initialised from rng.
+  GlobalEncoder(LatentSpace space, Product product, int context_dim, int size, int depth, double lr,
+                Rng& rng);
+
+  LatentSpace& space() { return space_; }
+  const LatentSpace& space() const { return space_; }
+  int context_dim() const { return context_dim_; }
+
+  /// Belief back to the prior; the online context is emptied.
+  void reset();
+  /// Belief from context rows (n, context_dim); no rows leave it as it is.
+  void infer(const nn::Mat& context);
+  /// Belief from the rows appended by observe().
+  void infer_online();
+  /// Appends one context row (context_dim floats) to the online context.
+  void observe(const float* row);
+  /// A draw from the current belief: z (1, sample width).
+  void sample(Rng& rng, nn::Mat& z) const { space_.sample(belief_, rng, z); }
+  const PosteriorValue<float>& belief() const { return belief_; }
+
+  /// Training: task posteriors from a meta-batch's context (T n, context_dim), task-major, and
+  /// the KL to the prior summed over tasks (PEARL).
+  struct Posteriors {
+    Posterior q;
+    nn::Var kl;  // (1, 1)
+  };
+  Posteriors posteriors(nn::Tape<float>& tape, const nn::Mat& context, int tasks, int contexts);
+  void zero_grad() { adam_.zero_grad(); }
+  /// Clips (max_grad_norm > 0) and applies the gradients.
+  void step(double max_grad_norm);
+
+  nn::ParamList<float> params() { return mlp_.params(); }
+  void save(BinaryWriter& out) const;
+  void load(BinaryReader& in);
+
+ private:
+  LatentSpace space_;
+  Product product_;
+  int context_dim_;
+  nn::Mlp<float> mlp_;
+  nn::Adam<float> adam_;
+  PosteriorValue<float> belief_;
+  std::vector<float> online_;  // (rows, context_dim)
+  nn::Mat outputs_;
+  nn::Tape<float> tape_;
+};
+
+}  // namespace ocean
