@@ -94,11 +94,8 @@ void ReplayBuffer::sample_trajectories(Rng& rng, int n, int length, TransitionBa
 }
 
 void ReplayBuffer::write_context(size_t i, bool with_next_obs, nn::Mat& out, int row) const {
-  float* dst = &out(row, 0);
-  dst = std::copy_n(&obs_[i * obs_dim_], obs_dim_, dst);
-  dst = std::copy_n(&act_[i * act_dim_], act_dim_, dst);
-  *dst++ = task_reward_[i];
-  if (with_next_obs) std::copy_n(&next_obs_[i * obs_dim_], obs_dim_, dst);
+  write_context_row(&obs_[i * obs_dim_], &act_[i * act_dim_], task_reward_[i],
+                    &next_obs_[i * obs_dim_], obs_dim_, act_dim_, with_next_obs, &out(row, 0));
 }
 
 void ReplayBuffer::sample_context(Rng& rng, int n, bool with_next_obs, nn::Mat& out,

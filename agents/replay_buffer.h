@@ -4,6 +4,7 @@
 // drops the oldest trajectory when it is overwritten. Samples are written into caller-owned
 // matrices at a row offset, so a meta-batch is filled without allocation.
 
+#include <algorithm>
 #include <cstddef>
 #include <deque>
 #include <vector>
@@ -13,6 +14,21 @@
 #include "agents/nn/tape.h"
 
 namespace ocean {
+
+/// Width of a context row [s, a, r] or [s, a, r, s'].
+inline int context_width(int obs_dim, int act_dim, bool with_next_obs) {
+  return obs_dim * (with_next_obs ? 2 : 1) + act_dim + 1;
+}
+
+/// Writes one context row [obs, action, reward(, next_obs)] into out (context_width floats).
+inline void write_context_row(const float* obs, const float* action, float reward,
+                              const float* next_obs, int obs_dim, int act_dim, bool with_next_obs,
+                              float* out) {
+  out = std::copy_n(obs, obs_dim, out);
+  out = std::copy_n(action, act_dim, out);
+  *out++ = reward;
+  if (with_next_obs) std::copy_n(next_obs, obs_dim, out);
+}
 
 /// A batch of transitions, one per row: obs (B, obs_dim), act (B, act_dim), reward (B, 1),
 /// next_obs (B, obs_dim), terminal (B, 1; 1 when the episode ended in a terminal state).
@@ -63,7 +79,7 @@ class ReplayBuffer {
   void recent_context(int n, bool with_next_obs, nn::Mat& out, int row) const;
   /// Width of a context row.
   int context_dim(bool with_next_obs) const {
-    return obs_dim_ + act_dim_ + 1 + (with_next_obs ? obs_dim_ : 0);
+    return context_width(obs_dim_, act_dim_, with_next_obs);
   }
 
   /// Start (ring index) and length of stored trajectory k, oldest first.

@@ -9,24 +9,10 @@
 #include "agents/binary_io.h"
 #include "agents/nn/layers.h"
 #include "agents/nn/optim.h"
+#include "agents/replay_buffer.h"
 #include "ocean/latent_space.h"
 
 namespace ocean {
-
-/// Width of a context row [s, a, r] or [s, a, r, s'].
-inline int context_width(int obs_dim, int act_dim, bool with_next_obs) {
-  return obs_dim * (with_next_obs ? 2 : 1) + act_dim + 1;
-}
-
-/// Writes one context row [obs, action, reward(, next_obs)] into out (context_width floats).
-inline void write_context_row(const float* obs, const float* action, float reward,
-                              const float* next_obs, int obs_dim, int act_dim, bool with_next_obs,
-                              float* out) {
-  out = std::copy_n(obs, obs_dim, out);
-  out = std::copy_n(action, act_dim, out);
-  *out++ = reward;
-  if (with_next_obs) std::copy_n(next_obs, obs_dim, out);
-}
 
 class GlobalEncoder {
  public:
