@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench/rate_reporter.h"
+#include "bench/sim_bench.h"
 #include "sim/humanoid.h"
 
 #ifdef OCEAN_WITH_MUJOCO
@@ -87,30 +87,11 @@ BENCHMARK(BM_Humanoid);
 // kBatchEnvs humanoids split evenly over state.range(0) threads; each iteration every env takes
 // kBatchSteps env steps. Items are env steps over all envs.
 void BM_HumanoidBatch(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
   std::vector<std::unique_ptr<Episode>> envs;
   for (int i = 0; i < kBatchEnvs; ++i) envs.push_back(std::make_unique<Episode>());
   const std::vector<double> actions = draw_actions(0);
-  int t = 0;
-  // Env i reads the action sequence from its own offset, so the envs follow different paths.
-  auto run = [&](int first, int last, int t0) {
-    for (int k = 0; k < kBatchSteps; ++k) {
-      for (int i = first; i < last; ++i) {
-        envs[i]->step(&actions[kHumanoidJoints * ((t0 + k + 97 * i) % kActionSteps)]);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (auto _ : state) {
-    const int per_thread = kBatchEnvs / threads;
-    for (int w = 1; w < threads; ++w)
-      pool.emplace_back(run, w * per_thread, (w + 1) * per_thread, t);
-    run(0, per_thread, t);
-    for (std::thread& worker : pool) worker.join();
-    pool.clear();
-    t = (t + kBatchSteps) % kActionSteps;
-  }
-  state.SetItemsProcessed(state.iterations() * kBatchEnvs * kBatchSteps);
+  ocean::bench::run_batch(state, kBatchEnvs, kBatchSteps, kActionSteps,
+                          [&](int i, int k) { envs[i]->step(&actions[kHumanoidJoints * k]); });
 }
 BENCHMARK(BM_HumanoidBatch)->Arg(1)->Arg(2)->UseRealTime();
 

@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench/rate_reporter.h"
+#include "bench/sim_bench.h"
 #include "sim/half_cheetah.h"
 #include "sim/point_robot.h"
 
@@ -79,32 +79,13 @@ BENCHMARK(BM_HalfCheetah);
 // kBatchEnvs cheetahs split evenly over state.range(0) threads; each iteration every env takes
 // kBatchSteps env steps. Items are env steps over all envs.
 void BM_HalfCheetahBatch(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
   std::vector<std::unique_ptr<ocean::sim::HalfCheetah>> envs;
   for (int i = 0; i < kBatchEnvs; ++i) {
     envs.push_back(std::make_unique<ocean::sim::HalfCheetah>(cheetah_model()));
   }
   const std::vector<double> actions = draw_actions(kCheetahHinges, -1, 1, 0);
-  int t = 0;
-  // Env i reads the action sequence from its own offset, so the envs follow different paths.
-  auto run = [&](int first, int last, int t0) {
-    for (int k = 0; k < kBatchSteps; ++k) {
-      for (int i = first; i < last; ++i) {
-        envs[i]->step(&actions[kCheetahHinges * ((t0 + k + 97 * i) % kActionSteps)]);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (auto _ : state) {
-    const int per_thread = kBatchEnvs / threads;
-    for (int w = 1; w < threads; ++w)
-      pool.emplace_back(run, w * per_thread, (w + 1) * per_thread, t);
-    run(0, per_thread, t);
-    for (std::thread& worker : pool) worker.join();
-    pool.clear();
-    t = (t + kBatchSteps) % kActionSteps;
-  }
-  state.SetItemsProcessed(state.iterations() * kBatchEnvs * kBatchSteps);
+  ocean::bench::run_batch(state, kBatchEnvs, kBatchSteps, kActionSteps,
+                          [&](int i, int k) { envs[i]->step(&actions[kCheetahHinges * k]); });
 }
 BENCHMARK(BM_HalfCheetahBatch)->Arg(1)->Arg(2)->UseRealTime();
 
