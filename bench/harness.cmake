@@ -7,3 +7,7 @@ target_link_libraries(ocean_harness PUBLIC ocean_context ocean_agent ocean_tasks
 ocean_add_test(config_test ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp ocean_harness)
 ocean_add_test(trainer_test ${CMAKE_CURRENT_LIST_DIR}/trainer_test.cpp ocean_harness)
 ocean_add_test(ocean_vs_pearl_test ${CMAKE_CURRENT_LIST_DIR}/ocean_vs_pearl_test.cpp ocean_harness)
+if(TARGET ocean_vs_pearl_test)
+  target_compile_definitions(ocean_vs_pearl_test PRIVATE
+    OCEAN_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets")
+endif()
