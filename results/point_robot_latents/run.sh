@@ -4,12 +4,31 @@
 #   gaussian 1 x 6-D, categorical 3 x 2-D, dirichlet 3 x 2-D; 3 seeds each.
 # Run from anywhere:                 bash results/point_robot_latents/run.sh
 # Re-plot from the saved CSVs only:  bash results/point_robot_latents/run.sh --plot-only
-# OCEAN=path/to/ocean overrides the binary (default ./build/bench/ocean).
+# The dense variant (context, return and SAC all on -|s - g|; writes results/point_robot_latents/dense/):
+#                                    bash results/point_robot_latents/run.sh --dense [--plot-only]
+# OCEAN=path/to/ocean overrides the binary (default ./build/bench/ocean), JOBS the runs at a time (2).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-OCEAN=${OCEAN:-./build/bench/ocean}
-OUT=results/point_robot_latents
+source results/lib.sh
+HERE=results/point_robot_latents
+OUT=$HERE
 PRESET=results/presets/point-robot-latents-small.json
+TAG=point-robot-latents
+TASK_LINE='Task `point-robot-dirichlet` (80 train / 20 test tasks, sparse return, SAC trained on the dense distance),'
+PLOT_ONLY=0
+for arg in "$@"; do
+  case "$arg" in
+    --plot-only) PLOT_ONLY=1 ;;
+    --dense)
+      OUT=$HERE/dense
+      PRESET=results/presets/point-robot-latents-dense.json
+      TAG=point-robot-latents-dense
+      TASK_LINE='Task `point-robot-dirichlet` with `sparse=false` (80 train / 20 test tasks; context, return and SAC all on the dense reward -|s - g|),'
+      DENSE_FLAG=" --dense"
+      ;;
+    *) echo "usage: run.sh [--dense] [--plot-only]" >&2; exit 2 ;;
+  esac
+done
 SEEDS=(0 1 2)
 FAMILIES=(gaussian categorical dirichlet)
 latent_of() {
@@ -21,29 +40,8 @@ latent_of() {
 }
 mkdir -p "$OUT/runs" "$OUT/logs"
 
-if [[ "${1:-}" != "--plot-only" ]]; then
-  : > "$OUT/logs/wall_times.txt"
-  : > "$OUT/logs/commands.txt"
-  T0=$(date +%s)
-  for f in "${FAMILIES[@]}"; do
-    for s in "${SEEDS[@]}"; do
-      dir=runs/point-robot-latents-$f-s$s
-      rm -rf "$dir"
-      cmd=("$OCEAN" train "$PRESET" "latent=$(latent_of "$f")" seed=$s run_dir=$dir threads=1)
-      printf "%q " "${cmd[@]}" >> "$OUT/logs/commands.txt"; echo >> "$OUT/logs/commands.txt"
-      t0=$(date +%s)
-      "${cmd[@]}" > "$OUT/logs/$f-s$s.out" 2> "$OUT/logs/$f-s$s.log" \
-        || { echo "$f seed $s failed, see $OUT/logs/$f-s$s.log" >&2; exit 1; }
-      t1=$(date +%s)
-      echo "$f seed $s: $((t1 - t0)) s" | tee -a "$OUT/logs/wall_times.txt"
-      cp "$dir/metrics.csv" "$OUT/runs/$f-s$s.csv"
-      cp "$dir/config.json" "$OUT/runs/$f-s$s.config.json"
-    done
-  done
-  echo "total: $(( $(date +%s) - T0 )) s" | tee -a "$OUT/logs/wall_times.txt"
-  { lscpu | grep -m1 'Model name' | sed 's/  */ /g'; echo "cores: $(nproc) (threads=1, one run at a time, CPU shared with other jobs)";
-    echo "ocean binary: $OCEAN (git $(git rev-parse --short HEAD))"; } > "$OUT/logs/machine.txt"
-fi
+args_of() { echo "latent=$(latent_of "$1")"; }
+if [[ $PLOT_ONLY == 0 ]]; then grid_run "${FAMILIES[*]}" "${SEEDS[*]}"; fi
 
 GROUPS_ARGS=()
 for f in "${FAMILIES[@]}"; do
@@ -53,12 +51,18 @@ done
 python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return --band std \
   --title "Point robot, goal angle pi*Beta(0.2,0.2): test return (mean, std band, 3 seeds)" \
   --svg "$OUT/test_return.svg" --table "$OUT/table_plot.md"
-python3 "$OUT/table.py" "$OUT/runs" > "$OUT/table.md"
+python3 "$HERE/table.py" "$OUT/runs" > "$OUT/table.md"
 
 DIFF=$(python3 - "$PRESET" <<'PY'
 import json, sys
-small = json.load(open(sys.argv[1]))
-base = json.load(open("results/presets/pearl.json")); base.update(json.load(open("results/presets/pearl-point-robot.json")))
+import os
+def resolve(path):  # a preset with its `extends` chain applied
+    c = json.load(open(path))
+    parent = c.pop("extends", None)
+    if parent is None: return c
+    base = resolve(os.path.join(os.path.dirname(path), parent)); base.update(c); return base
+small = resolve(sys.argv[1])
+base = resolve("results/presets/pearl-point-robot.json")
 for k, v in small.items():
     if k in ("extends", "run_dir"): continue
     if base.get(k) != v: print(f"| `{k}` | {json.dumps(base.get(k))} | {json.dumps(v)} |")
@@ -68,11 +72,11 @@ PY
 {
   echo "# Point robot with Beta(0.2, 0.2) goals: Gaussian vs categorical vs Dirichlet global latents (issue 7)"
   echo
-  echo "Made by \`bash results/point_robot_latents/run.sh\` (\`--plot-only\` re-plots from \`runs/*.csv\`), which runs one after another:"
+  echo "Made by \`bash results/point_robot_latents/run.sh${DENSE_FLAG:-}\` (\`--plot-only\` re-plots from \`runs/*.csv\`), which runs these (the machine section says how many at a time):"
   echo
   sed 's/^/    /' "$OUT/logs/commands.txt"
   echo
-  echo "Task \`point-robot-dirichlet\` (80 train / 20 test tasks, sparse return, SAC trained on the dense distance),"
+  echo "$TASK_LINE"
   echo "agent \`pearl\` (global latent only) with \`product=weighted\`; latents of 6 numbers: Gaussian 1x6, categorical 3x2, Dirichlet 3x2."
   echo
   echo "## Config: PEARL's point-robot preset (pearl-point-robot.json) with these changes"
@@ -98,6 +102,10 @@ PY
   echo "Diagnostics, last 20 iterations, mean over seeds (\`results/point_robot_latents/diag.py\`; traj k = k-th eval trajectory of each test task):"
   echo
   python3 results/point_robot_latents/diag.py "$OUT/runs" gaussian categorical dirichlet
+  echo
+  echo "References on the same test tasks (\`results/point_robot_latents/oracle.py\`: straight to the goal, and standing still):"
+  echo
+  python3 "$HERE/oracle.py" $(ls "$OUT"/runs/dirichlet-s*.tasks.json) | sed 's/^/    /'
   echo
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi
 } > "$OUT/README.md"

@@ -1,0 +1,72 @@
+# Shared by the results/*/run.sh scripts (source it): runs a grid of `ocean train` runs, JOBS at a
+# time, one core each, and keeps each run's metrics, config and tasks under $OUT/runs.
+#
+# The caller sets OUT (the result folder), PRESET and TAG (run folders are runs/$TAG-NAME-sSEED)
+# and defines args_of NAME (the overrides of one grid row, one
+# word each). grid_run "NAME ..." "SEED ..." then writes $OUT/logs/commands.txt,
+# $OUT/logs/wall_times.txt and $OUT/logs/machine.txt, and fails if any run failed.
+
+grid_one() {
+  local name=$1 seed=$2 dir=runs/$TAG-$1-s$2 extra t0
+  rm -rf "$dir"
+  read -r -a extra <<< "$(args_of "$name")"
+  t0=$(date +%s)
+  "$OCEAN" train "$PRESET" "${extra[@]}" seed="$seed" run_dir="$dir" threads=1 \
+    > "$OUT/logs/$name-s$seed.out" 2> "$OUT/logs/$name-s$seed.log" \
+    || { echo "$name seed $seed failed, see $OUT/logs/$name-s$seed.log" >&2; return 1; }
+  echo "$name seed $seed: $(( $(date +%s) - t0 )) s" | tee "$OUT/logs/$name-s$seed.time"
+  cp "$dir/metrics.csv" "$OUT/runs/$name-s$seed.csv"
+  cp "$dir/config.json" "$OUT/runs/$name-s$seed.config.json"
+  cp "$dir/tasks.json" "$OUT/runs/$name-s$seed.tasks.json"
+}
+
+grid_run() {
+  local names seeds n s extra failed=0 t0
+  read -r -a names <<< "$1"
+  read -r -a seeds <<< "$2"
+  mkdir -p "$OUT/runs" "$OUT/logs"
+  : > "$OUT/logs/commands.txt"
+  t0=$(date +%s)
+  for s in "${seeds[@]}"; do
+    for n in "${names[@]}"; do
+      read -r -a extra <<< "$(args_of "$n")"
+      printf "%q " "$OCEAN" train "$PRESET" "${extra[@]}" seed="$s" run_dir="runs/$TAG-$n-s$s" \
+        threads=1 >> "$OUT/logs/commands.txt"
+      echo >> "$OUT/logs/commands.txt"
+      while (( $(jobs -rp | wc -l) >= JOBS )); do wait -n || failed=1; done
+      grid_one "$n" "$s" &
+    done
+  done
+  while (( $(jobs -rp | wc -l) > 0 )); do wait -n || failed=1; done
+  (( failed == 0 )) || return 1
+  : > "$OUT/logs/wall_times.txt"
+  for s in "${seeds[@]}"; do
+    for n in "${names[@]}"; do cat "$OUT/logs/$n-s$s.time" >> "$OUT/logs/wall_times.txt"; done
+  done
+  echo "total: $(( $(date +%s) - t0 )) s, $JOBS runs at a time" | tee -a "$OUT/logs/wall_times.txt"
+  { lscpu | grep -m1 'Model name' | sed 's/  */ /g'
+    echo "cores: $(nproc) (threads=1 per run, $JOBS runs at a time, CPU shared with other jobs)"
+    echo "ocean binary: $OCEAN (git $(git rev-parse --short HEAD))"; } > "$OUT/logs/machine.txt"
+}
+
+# The first part of a result README: title, the command lines, the preset, machine and wall time.
+# Usage: readme_head TITLE SCRIPT
+readme_head() {
+  echo "# $1"
+  echo
+  echo "Made by \`bash $2\` (\`--plot-only\` re-plots from \`runs/*.csv\`), which runs these (the machine section says how many at a time):"
+  echo
+  sed 's/^/    /' "$OUT/logs/commands.txt"
+  echo
+  echo "Preset \`$PRESET\`:"
+  echo
+  echo '```json'
+  cat "$PRESET"
+  echo '```'
+  echo
+  echo "## Machine and wall time"
+  echo
+  sed 's/^/    /' "$OUT/logs/machine.txt"
+  sed 's/^/    /' "$OUT/logs/wall_times.txt"
+  echo
+}
