@@ -3,13 +3,14 @@
 # (see results/presets/cheetah-multi-vel-small.json and the README for what is reduced).
 # Run from anywhere:                 bash results/cheetah_multi_vel/run.sh
 # Re-plot from the saved CSVs only:  bash results/cheetah_multi_vel/run.sh --plot-only
-# SEEDS="0 1" overrides the seeds; OCEAN=path/to/ocean overrides the binary.
+# SEEDS="0 1" overrides the seeds, JOBS=N the runs at a time (2), OCEAN=path/to/ocean the binary.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-OCEAN=${OCEAN:-./build/bench/ocean}
+source results/lib.sh
 OUT=results/cheetah_multi_vel
 PRESET=results/presets/cheetah-multi-vel-small.json
 read -r -a SEEDS <<< "${SEEDS:-0 1 2}"
+TAG=cheetah-multi-vel-small
 AGENTS=(pearl stochastic-pearl ocean)
 # PEARL and Stochastic PEARL: the preset's 12-D Gaussian, plain product, tasks with replacement.
 # OCEAN: global two 3-D Dirichlets (alpha0 0.8), local two 3-D categoricals, weighted product,
@@ -23,31 +24,7 @@ args_of() {
 }
 mkdir -p "$OUT/runs" "$OUT/logs"
 
-if [[ "${1:-}" != "--plot-only" ]]; then
-  : > "$OUT/logs/wall_times.txt"
-  : > "$OUT/logs/commands.txt"
-  T0=$(date +%s)
-  for s in "${SEEDS[@]}"; do
-    for a in "${AGENTS[@]}"; do
-      dir=runs/cheetah-multi-vel-small-$a-s$s
-      rm -rf "$dir"
-      read -r -a extra <<< "$(args_of "$a")"
-      cmd=("$OCEAN" train "$PRESET" "${extra[@]}" seed=$s run_dir=$dir threads=1)
-      printf "%q " "${cmd[@]}" >> "$OUT/logs/commands.txt"; echo >> "$OUT/logs/commands.txt"
-      t0=$(date +%s)
-      "${cmd[@]}" > "$OUT/logs/$a-s$s.out" 2> "$OUT/logs/$a-s$s.log" \
-        || { echo "$a seed $s failed, see $OUT/logs/$a-s$s.log" >&2; exit 1; }
-      t1=$(date +%s)
-      echo "$a seed $s: $((t1 - t0)) s" | tee -a "$OUT/logs/wall_times.txt"
-      cp "$dir/metrics.csv" "$OUT/runs/$a-s$s.csv"
-      cp "$dir/config.json" "$OUT/runs/$a-s$s.config.json"
-      cp "$dir/tasks.json" "$OUT/runs/$a-s$s.tasks.json"
-    done
-  done
-  echo "total: $(( $(date +%s) - T0 )) s" | tee -a "$OUT/logs/wall_times.txt"
-  { lscpu | grep -m1 'Model name' | sed 's/  */ /g'; echo "cores: $(nproc) (threads=1, one run at a time, CPU shared with other jobs)";
-    echo "ocean binary: $OCEAN (git $(git rev-parse --short HEAD))"; } > "$OUT/logs/machine.txt"
-fi
+if [[ "${1:-}" != "--plot-only" ]]; then grid_run "${AGENTS[*]}" "${SEEDS[*]}"; fi
 
 GROUPS_ARGS=()
 for a in "${AGENTS[@]}"; do
@@ -63,22 +40,7 @@ python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return_traj0 --band st
 python3 results/point_robot_latents/table.py "$OUT/runs" pearl stochastic-pearl ocean > "$OUT/table.md"
 
 {
-  echo "# Cheetah-Multi-Vel(-1, 3): OCEAN vs PEARL vs Stochastic PEARL, reduced scale (issue 7)"
-  echo
-  echo "Made by \`bash results/cheetah_multi_vel/run.sh\` (\`--plot-only\` re-plots from \`runs/*.csv\`), which runs one after another:"
-  echo
-  sed 's/^/    /' "$OUT/logs/commands.txt"
-  echo
-  echo "Preset \`results/presets/cheetah-multi-vel-small.json\`:"
-  echo
-  echo '```json'
-  cat "$PRESET"
-  echo '```'
-  echo
-  echo "## Machine and wall time"
-  echo
-  sed 's/^/    /' "$OUT/logs/machine.txt"; sed 's/^/    /' "$OUT/logs/wall_times.txt"
-  echo
+  readme_head "Cheetah-Multi-Vel(-1, 3): OCEAN vs PEARL vs Stochastic PEARL, reduced scale (issue 7)" results/cheetah_multi_vel/run.sh
   echo "## Test-task return (PEARL's score: mean over test tasks of the last eval trajectory's return)"
   echo
   echo "![test return vs env steps](test_return.svg)"
@@ -103,6 +65,12 @@ python3 results/point_robot_latents/table.py "$OUT/runs" pearl stochastic-pearl 
   echo
   python3 results/cheetah_multi_vel/standstill.py $(ls "$OUT"/runs/pearl-s*.tasks.json) | sed 's/^/    /'
   echo
+  if [[ -f "$OUT/logs/probe.txt" ]]; then
+    echo "SAC alone on one task (\`bash results/cheetah_multi_vel/probe.sh\`: agent pearl, one train task, one update per env step):"
+    echo
+    sed 's/^/    /' "$OUT/logs/probe.txt"
+    echo
+  fi
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi
 } > "$OUT/README.md"
 echo "wrote $OUT/README.md"
