@@ -6,10 +6,6 @@ namespace ocean {
 
 using nn::Var;
 
-namespace {
-constexpr int kRnnWidth = 300;  // the ablation's MLP and LSTM width (REFERENCE.md section 4)
-}
-
 LocalEncoder::LocalEncoder(LocalEncoderConfig c, Rng& rng) : config_(std::move(c)) {
   if (config_.temporal_resolution < 1)
     throw std::invalid_argument("local encoder: temporal_resolution must be at least 1");
@@ -25,8 +21,9 @@ LocalEncoder::LocalEncoder(LocalEncoderConfig c, Rng& rng) : config_(std::move(c
     prior_ = nn::Mlp<float>({H, H, out}, relu, rng, "local.prior");
     gru_ = nn::GruCell<float>(2 * H, H, rng, "local.gru");
   } else {
-    lstm_in_ = nn::Mlp<float>({in, kRnnWidth, kRnnWidth, kRnnWidth}, relu, rng, "local.mlp", false);
-    lstm_ = nn::LstmCell<float>(kRnnWidth, H, rng, "local.lstm");
+    // The ablation's widths are all H (300 in OCEAN's runs, REFERENCE.md section 4).
+    lstm_in_ = nn::Mlp<float>({in, H, H, H}, relu, rng, "local.mlp", false);
+    lstm_ = nn::LstmCell<float>(H, H, rng, "local.lstm");
     lstm_out_ = nn::Linear<float>(H, out, true, rng, "local.out");
   }
   adam_ = nn::Adam<float>(params(), {.lr = config_.lr});

@@ -9,7 +9,7 @@
 //   z_j ~ q_j                               reparameterised
 //   h_{j+1} = GRU([x_j, phi_z(z_j)], h_j)   h_0 = 0
 //   local KL = sum_j KL(q_j || p_j)         (paper eq. 6)
-// The "w/ RNN" ablation: x_j = MLP 300x3 (c_j), h_{j+1} = LSTM(x_j, h_j), q_j = Lin(h_{j+1}),
+// The "w/ RNN" ablation: x_j = MLP H x 3 (c_j), h_{j+1} = LSTM(x_j, h_j), q_j = Lin(h_{j+1}),
 // KL to the fixed prior.
 //
 // Latent entries: entry 0 is drawn from the fixed (uninformative) prior; entry j + 1 is z_j.

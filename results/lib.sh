@@ -2,9 +2,13 @@
 # time, one core each, and keeps each run's metrics, config and tasks under $OUT/runs.
 #
 # The caller sets OUT (the result folder), PRESET and TAG (run folders are runs/$TAG-NAME-sSEED)
-# and defines args_of NAME (the overrides of one grid row, one
-# word each). grid_run "NAME ..." "SEED ..." then writes $OUT/logs/commands.txt,
-# $OUT/logs/wall_times.txt and $OUT/logs/machine.txt, and fails if any run failed.
+# and defines args_of NAME (the overrides of one grid row, one word each). grid_run "NAME ..."
+# "SEED ..." then writes $OUT/logs/commands.txt, $OUT/logs/wall_times.txt and
+# $OUT/logs/machine.txt, and fails if any run failed.
+# From the environment: OCEAN, the binary (./build/bench/ocean); JOBS, runs at a time (2).
+
+OCEAN=${OCEAN:-./build/bench/ocean}
+JOBS=${JOBS:-2}
 
 grid_one() {
   local name=$1 seed=$2 dir=runs/$TAG-$1-s$2 extra t0
