@@ -11,6 +11,7 @@
 
 #include "bench/config.h"
 #include "bench/micro.h"
+#include "agents/nn/serialize.h"
 #include "bench/trainer.h"
 #include "sim/half_cheetah.h"
 #include "sim/humanoid.h"
@@ -106,11 +107,19 @@ void print_evaluation(const ocean::bench::Evaluation& e, const ocean::tasks::Tas
   std::printf("\nAverageReturn_all_test_tasks (last trajectory): %.3f\n", e.final_return());
 }
 
-int report(ocean::bench::Trainer& t) {
-  const ocean::bench::Evaluation e =
-      t.evaluate(t.task_set().test, uint64_t(t.config().seed) * 7919 + uint64_t(t.iteration()));
+// Evaluates on the test tasks and prints the table; with `trajectories`, every step goes there
+// as CSV (written atomically).
+int report(ocean::bench::Trainer& t, const std::string& trajectories = "") {
+  const uint64_t seed = uint64_t(t.config().seed) * 7919 + uint64_t(t.iteration());
+  ocean::bench::Evaluation e;
+  if (trajectories.empty())
+    e = t.evaluate(t.task_set().test, seed);
+  else
+    ocean::nn::write_file_atomic(
+        trajectories, [&](std::ostream& out) { e = t.evaluate(t.task_set().test, seed, &out); });
   print_evaluation(e, t.task_set(), t.config().num_evals);
   std::printf("run folder: %s\n", t.config().run_dir.c_str());
+  if (!trajectories.empty()) std::printf("trajectories: %s\n", trajectories.c_str());
   return kOk;
 }
 
@@ -145,13 +154,19 @@ int resume_command(std::span<char*> args) {
   });
 }
 
-// ocean eval CHECKPOINT: PEARL's evaluation of a checkpoint (file or run folder) on its test tasks.
+// ocean eval CHECKPOINT [--trajectories FILE.csv]: PEARL's evaluation of a checkpoint (file or
+// run folder) on its test tasks, optionally with every step written as CSV.
 int eval_command(std::span<char*> args) {
-  if (args.size() != 1) {
-    std::fprintf(stderr, "usage: ocean eval CHECKPOINT (checkpoint.bin or its run folder)\n");
+  std::string trajectories;
+  if (args.size() == 3 && std::string_view(args[1]) == "--trajectories") trajectories = args[2];
+  if (args.empty() || (args.size() != 1 && trajectories.empty())) {
+    std::fprintf(stderr,
+                 "usage: ocean eval CHECKPOINT [--trajectories FILE.csv] (CHECKPOINT: "
+                 "checkpoint.bin or its run folder)\n");
     return kUsageError;
   }
-  return guarded("eval", [&] { return report(*ocean::bench::Trainer::open(args[0])); });
+  return guarded("eval",
+                 [&] { return report(*ocean::bench::Trainer::open(args[0]), trajectories); });
 }
 
 // ocean bench update [--threads N] [--updates K] | ocean bench rollout [--steps N]
@@ -220,7 +235,8 @@ const Command kCommands[] = {
     {"train", "CONFIG [key=value ...]", "meta-train an agent (--help lists the keys)",
      train_command},
     {"resume", "RUN_DIR", "continue a run from its last checkpoint", resume_command},
-    {"eval", "CHECKPOINT", "evaluate a checkpoint on its test tasks", eval_command},
+    {"eval", "CHECKPOINT [--trajectories FILE.csv]",
+     "evaluate a checkpoint on its test tasks (optionally writing every step)", eval_command},
     {"bench", "update|rollout [--threads N]", "time a PEARL-sized update or the rollout loop",
      bench_command},
     {"describe", "ROBOT", "print a robot's model description as JSON", describe_command},

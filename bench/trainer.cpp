@@ -139,13 +139,21 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
 }
 
 Trainer::Rollout Trainer::rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
-                                  ReplayBuffer* enc) {
+                                  ReplayBuffer* enc, const StepLog* log) {
   Rollout r;
   env.reset(next_env_seed(), obs_.data());
   agent_->start_trajectory(rng);
   for (int t = 0; t < max_path_; ++t) {
     agent_->act(obs_.data(), deterministic, rng, act_.data());
     const tasks::StepResult s = env.step(act_.data(), next_obs_.data());
+    if (log) {
+      std::ostream& o = *log->out;
+      o << log->task << ',' << log->run << ',' << log->trajectory << ',' << t << ','
+        << env.info().stage;
+      for (float v : obs_) o << ',' << v;
+      for (float v : act_) o << ',' << v;
+      o << ',' << s.reward << '\n';
+    }
     const bool last = s.terminated || s.truncated || t + 1 == max_path_;
     agent_->observe(obs_.data(), act_.data(), s.reward, next_obs_.data(), s.terminated, rng);
     // The RL learner trains on the shaped reward; context rows carry the task's reward.
@@ -182,10 +190,19 @@ void Trainer::collect(int task, int steps, bool update_posterior, bool add_to_en
   }
 }
 
-Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed) {
+Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed,
+                             std::ostream* trajectories) {
   Rng rng(seed);
   Evaluation e;
   std::unique_ptr<tasks::Env> env;
+  if (trajectories) {
+    trajectories->precision(9);  // a float's value survives the round trip
+    *trajectories << "task,run,trajectory,step,stage";
+    for (size_t j = 0; j < obs_.size(); ++j) *trajectories << ",obs_" << j;
+    for (size_t j = 0; j < act_.size(); ++j) *trajectories << ",action_" << j;
+    *trajectories << ",reward\n";
+  }
+  StepLog log{trajectories};
   for (const tasks::Task& task : tasks) {
     if (!env)
       env = family_->make_env(task);
@@ -195,7 +212,9 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
       std::vector<double> returns;
       agent_->reset_belief();
       for (int n = 0; n < config_.num_steps_per_eval;) {
-        const Rollout r = rollout(*env, true, rng, nullptr, nullptr);
+        log.run = run;
+        log.trajectory = int(returns.size());
+        const Rollout r = rollout(*env, true, rng, nullptr, nullptr, trajectories ? &log : nullptr);
         n += r.steps;
         returns.push_back(r.ret);
         if (int(returns.size()) >= config_.num_exp_traj_eval)
@@ -203,6 +222,7 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
       }
       e.returns.push_back(std::move(returns));
     }
+    ++log.task;
   }
   return e;
 }

@@ -42,8 +42,11 @@ class Trainer {
   /// iteration and the loss when a loss is not finite; the last checkpoint stays as it was.
   void run(std::ostream& progress, int stop_after = -1);
   /// PEARL's evaluation on `tasks` (deterministic actions, online posterior) from an Rng
-  /// seeded by `seed`, so evaluating never disturbs training.
-  Evaluation evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed);
+  /// seeded by `seed`, so evaluating never disturbs training. With `trajectories`, every step
+  /// is also written there as a CSV row (header first): task, run, trajectory, step, the stage
+  /// rewarded, obs, action, reward.
+  Evaluation evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed,
+                      std::ostream* trajectories = nullptr);
 
   const Config& config() const { return config_; }
   const tasks::TaskSet& task_set() const { return task_set_; }
@@ -56,8 +59,14 @@ class Trainer {
     int steps = 0;
   };
   Trainer(Config config, bool fresh);
+  // Where evaluate() writes the steps of one trajectory (null: nowhere).
+  struct StepLog {
+    std::ostream* out = nullptr;
+    size_t task = 0;
+    int run = 0, trajectory = 0;
+  };
   Rollout rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
-                  ReplayBuffer* enc);
+                  ReplayBuffer* enc, const StepLog* log = nullptr);
   void collect(int task, int steps, bool update_posterior, bool add_to_enc);
   void train_step(Row& sums);
   void save_checkpoint() const;

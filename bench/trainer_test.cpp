@@ -1,12 +1,14 @@
 // The harness end to end on a tiny point-robot run: reproducible metrics, resume equal to an
 // uninterrupted run, bad configs rejected, and a non-finite loss stopping the run with the
-// iteration and the loss named while the last checkpoint stays intact.
+// iteration and the loss named while the last checkpoint stays intact; the evaluation's
+// per-step dump agrees with its returns.
 #include "bench/trainer.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace ocean::bench {
@@ -66,6 +68,36 @@ TEST(Trainer, SameSeedSameMetrics) {
   other.seed = 1;
   Trainer(other).run(log);
   EXPECT_NE(ma, slurp(fs::path(other.run_dir) / "metrics.csv"));
+}
+
+TEST(Trainer, TrajectoryDumpMatchesTheEvaluation) {
+  Config c = tiny("dump");
+  std::ostringstream log;
+  Trainer t(c);
+  t.run(log, 1);
+  const Evaluation plain = t.evaluate(t.task_set().test, 5);
+  std::ostringstream csv;
+  const Evaluation dumped = t.evaluate(t.task_set().test, 5, &csv);
+  ASSERT_EQ(plain.returns, dumped.returns);  // writing the steps changes nothing
+  std::istringstream in(csv.str());
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "task,run,trajectory,step,stage,obs_0,obs_1,action_0,action_1,reward");
+  // Summing the reward column per (task, trajectory) gives the evaluation's returns.
+  std::map<std::pair<int, int>, double> sums;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 10u) << line;
+    sums[{std::stoi(f[0]), std::stoi(f[2])}] += std::stod(f[9]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, int(t.task_set().test.size()) * c.num_steps_per_eval);
+  for (size_t task = 0; task < dumped.returns.size(); ++task)
+    for (size_t k = 0; k < dumped.returns[task].size(); ++k)
+      EXPECT_NEAR((sums[{int(task), int(k)}]), dumped.returns[task][k], 1e-4) << task << " " << k;
 }
 
 TEST(Trainer, ResumeEqualsAnUninterruptedRun) {

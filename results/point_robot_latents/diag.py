@@ -3,13 +3,14 @@
 index, train_return, kl; plus the whole-run mean of test_return and a NaN check. n/a: the column is absent
 (train_return is only written when num_eval_train_tasks > 0).
 Usage: diag.py RUNS_DIR NAME [NAME ...]   (reads RUNS_DIR/NAME-s*.csv)"""
-import csv, glob, math, os, statistics as st, sys
+import csv, glob, math, os, re, statistics as st, sys
 
 runs, names = sys.argv[1], sys.argv[2:]
 print("| group | seeds | traj0 | traj1 | traj2 | train_return | kl | whole-run mean test_return | NaN/inf in metrics |")
 print("|---|---|---|---|---|---|---|---|---|")
 for n in names:
-    paths = sorted(glob.glob(os.path.join(runs, f"{n}-s*.csv")))
+    paths = sorted(p for p in glob.glob(os.path.join(runs, f"{n}-s*.csv"))
+                   if re.fullmatch(rf"{re.escape(n)}-s\d+\.csv", os.path.basename(p)))
     per, bad = [], False
     for p in paths:
         r = list(csv.DictReader(open(p)))

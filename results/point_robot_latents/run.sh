@@ -41,7 +41,12 @@ latent_of() {
 mkdir -p "$OUT/runs" "$OUT/logs"
 
 args_of() { echo "latent=$(latent_of "$1")"; }
-if [[ $PLOT_ONLY == 0 ]]; then grid_run "${FAMILIES[*]}" "${SEEDS[*]}"; fi
+if [[ $PLOT_ONLY == 0 ]]; then
+  grid_run "${FAMILIES[*]}" "${SEEDS[*]}"
+  for f in "${FAMILIES[@]}"; do  # every step of seed 0's final evaluation, for endpoints.py
+    "$OCEAN" eval "runs/$TAG-$f-s0" --trajectories "$OUT/runs/$f-s0.trajectories.csv" > /dev/null
+  done
+fi
 
 GROUPS_ARGS=()
 for f in "${FAMILIES[@]}"; do
@@ -107,6 +112,16 @@ PY
   echo
   python3 "$HERE/oracle.py" $(ls "$OUT"/runs/dirichlet-s*.tasks.json) | sed 's/^/    /'
   echo
+  echo "Where seed 0's robot ends each eval trajectory (\`ocean eval runs/$TAG-FAMILY-s0 --trajectories ...\`, then \`results/point_robot_latents/endpoints.py\`):"
+  echo
+  for f in "${FAMILIES[@]}"; do
+    if [[ -f "$OUT/runs/$f-s0.trajectories.csv" ]]; then
+      echo "$f:"
+      echo
+      python3 "$HERE/endpoints.py" "$OUT/runs/$f-s0.trajectories.csv" "$OUT/runs/$f-s0.tasks.json"
+      echo
+    fi
+  done
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi
 } > "$OUT/README.md"
 echo "wrote $OUT/README.md"
