@@ -20,6 +20,9 @@ struct MetaBatch {
   int rl_rows = 0;            // B per task
   int trajectory_length = 0;  // > 0: each task's B rl rows are whole trajectories of this
                               // length, in order (agents that train on trajectories)
+  std::vector<int> trajectory_lengths;  // each trajectory's own length (<= trajectory_length:
+                                        // the rows after an early termination are padding);
+                                        // empty: all full length
   nn::Mat context;            // (T * n, context_dim), task-major
   TransitionBatch rl;         // (T * B, ...), task-major
 };

@@ -75,21 +75,20 @@ void ReplayBuffer::sample(Rng& rng, int n, TransitionBatch& out, int row) const 
 }
 
 void ReplayBuffer::sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out,
-                                       int row) const {
+                                       int row, int* lengths) const {
   if (trajectories_.empty())
     throw std::logic_error("ReplayBuffer::sample_trajectories: no stored trajectory");
   for (int k = 0; k < n; ++k) {
-    // Rejection: trajectories of other lengths (early terminations) are redrawn.
-    const Span* pick = nullptr;
-    for (int tries = 0; tries < 1000 && !pick; ++tries) {
-      const Span& s = trajectories_[rng.below(trajectories_.size())];
-      if (s.length == size_t(length)) pick = &s;
-    }
-    if (!pick)
-      throw std::logic_error("ReplayBuffer::sample_trajectories: no stored trajectory of length " +
+    const Span& s = trajectories_[rng.below(trajectories_.size())];
+    if (s.length > size_t(length))
+      throw std::logic_error("ReplayBuffer::sample_trajectories: a stored trajectory has " +
+                             std::to_string(s.length) + " transitions, more than " +
                              std::to_string(length));
+    // An early termination fills its first rows; its last transition repeats in the rest.
     for (int t = 0; t < length; ++t)
-      copy_transition((pick->start + size_t(t)) % capacity_, out, row + k * length + t);
+      copy_transition((s.start + std::min(size_t(t), s.length - 1)) % capacity_, out,
+                      row + k * length + t);
+    lengths[k] = int(s.length);
   }
 }
 

@@ -67,10 +67,13 @@ class ReplayBuffer {
 
   /// Writes `n` transitions drawn uniformly with replacement into rows [row, row + n) of out.
   void sample(Rng& rng, int n, TransitionBatch& out, int row) const;
-  /// Writes `n` whole trajectories of exactly `length` transitions, drawn uniformly with
-  /// replacement among the stored ones of that length, in order, into rows
-  /// [row, row + n * length) of out. Throws std::logic_error if none has that length.
-  void sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out, int row) const;
+  /// Writes `n` whole trajectories, drawn uniformly with replacement among the stored ones, in
+  /// order, into rows [row, row + n * length) of out, `length` rows each; lengths[k] gets
+  /// trajectory k's own length. One that ended early (a terminal state) fills its first rows
+  /// and repeats its last transition in the rest. Throws std::logic_error if none is stored or
+  /// one is longer than `length`.
+  void sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out, int row,
+                           int* lengths) const;
   /// Writes `n` context rows [obs, act, task reward] (plus next_obs when `with_next_obs`) drawn
   /// uniformly with replacement into rows [row, row + n) of out, whose width must match.
   void sample_context(Rng& rng, int n, bool with_next_obs, nn::Mat& out, int row) const;

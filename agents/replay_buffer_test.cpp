@@ -1,7 +1,10 @@
-// Replay buffer: trajectory bookkeeping, ring overwrite, sampling layouts, checkpoint round trip.
+// Replay buffer: trajectory bookkeeping, ring overwrite, sampling layouts (transitions, context
+// rows, whole trajectories padded after an early end), checkpoint round trip.
 #include "agents/replay_buffer.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 namespace ocean {
 namespace {
@@ -63,6 +66,32 @@ TEST(ReplayBuffer, ContextRowsAndRecentContext) {
   b.sample_context(rng, 4, false, wide, 0);
   for (int r = 0; r < 4; ++r) EXPECT_EQ(wide(r, 3), 700.f + wide(r, 1));
   EXPECT_THROW(b.sample_context(rng, 1, true, wide, 0), std::invalid_argument);
+}
+
+TEST(ReplayBuffer, WholeTrajectoriesInOrderWithPaddingAfterAnEarlyEnd) {
+  ReplayBuffer b(2, 1, 100);
+  add_trajectory(b, 1, 5);
+  add_trajectory(b, 2, 3);  // ended early
+  TransitionBatch out;
+  out.resize(40, 2, 1);
+  int lengths[8];
+  Rng rng(4);
+  b.sample_trajectories(rng, 8, 5, out, 0, lengths);
+  int short_ones = 0;
+  for (int k = 0; k < 8; ++k) {
+    const float id = out.obs(k * 5, 0);
+    ASSERT_EQ(lengths[k], id == 1.f ? 5 : 3);
+    short_ones += lengths[k] == 3;
+    for (int t = 0; t < 5; ++t) {  // in order; the short one repeats its last (terminal) step
+      const int step = std::min(t, lengths[k] - 1);
+      EXPECT_EQ(out.obs(k * 5 + t, 0), id);
+      EXPECT_EQ(out.obs(k * 5 + t, 1), float(step));
+      EXPECT_EQ(out.terminal(k * 5 + t, 0), step == lengths[k] - 1 ? 1.f : 0.f);
+    }
+  }
+  EXPECT_GT(short_ones, 0);
+  EXPECT_LT(short_ones, 8);
+  EXPECT_THROW(b.sample_trajectories(rng, 1, 4, out, 0, lengths), std::logic_error);  // 5 > 4
 }
 
 TEST(ReplayBuffer, SamplesAreUniformOverStoredTransitions) {

@@ -234,11 +234,14 @@ void Trainer::train_step(Row& sums) {
     const int task = int(rng_batch_.below(uint64_t(num_train)));  // PEARL: with replacement
     enc_[task].sample_context(rng_batch_, n, config_.use_next_obs_in_context, batch_.context,
                               k * n);
-    if (batch_.trajectory_length > 0)
-      rl_[task].sample_trajectories(rng_batch_, B / batch_.trajectory_length,
-                                    batch_.trajectory_length, batch_.rl, k * B);
-    else
+    if (batch_.trajectory_length > 0) {
+      const int K = B / batch_.trajectory_length;
+      batch_.trajectory_lengths.resize(size_t(T * K));
+      rl_[task].sample_trajectories(rng_batch_, K, batch_.trajectory_length, batch_.rl, k * B,
+                                    &batch_.trajectory_lengths[size_t(k * K)]);
+    } else {
       rl_[task].sample(rng_batch_, B, batch_.rl, k * B);
+    }
   }
   const TrainStats stats = agent_->train(batch_, rng_train_);
   for (const auto& [k, v] : stats) sums[k] += v;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -98,6 +99,35 @@ TEST(Trainer, TrajectoryDumpMatchesTheEvaluation) {
   for (size_t task = 0; task < dumped.returns.size(); ++task)
     for (size_t k = 0; k < dumped.returns[task].size(); ++k)
       EXPECT_NEAR((sums[{int(task), int(k)}]), dumped.returns[task][k], 1e-4) << task << " " << k;
+}
+
+// OCEAN trains on whole trajectories; a falling humanoid ends most of them early.
+TEST(Trainer, OceanTrainsOnTrajectoriesThatEndEarly) {
+  Config c = tiny("ocean_humanoid");
+  c.agent = "ocean";
+  c.task = "humanoid-multi-direc";
+  c.task_params = {{"train_tasks", 2}, {"test_tasks", 1}, {"max_steps", 60}, {"jitter", 5}};
+  c.max_path_length = 60;
+  c.local_hidden = 16;
+  c.temporal_resolution = 5;
+  c.num_iterations = 1;
+  c.num_initial_steps = 120;
+  c.num_tasks_sample = 1;
+  c.num_steps_prior = 60;
+  c.num_extra_rl_steps_posterior = 60;
+  c.num_steps_per_eval = 60;
+  c.num_eval_train_tasks = 0;
+  Trainer t(c);
+  std::ostringstream log;
+  t.run(log);
+  const auto& m = t.metrics().metrics().back();
+  EXPECT_TRUE(std::isfinite(m.at("qf_loss")));
+  EXPECT_TRUE(std::isfinite(m.at("kl_local")));
+  // The humanoid falls within the 60 steps (so the replay held early ends too): evaluation runs
+  // trajectories until 60 steps, and needs a second one (rows "task 0, run 0, trajectory 1").
+  std::ostringstream csv;
+  t.evaluate(t.task_set().test, 1, &csv);
+  EXPECT_NE(csv.str().find("\n0,0,1,"), std::string::npos);
 }
 
 TEST(Trainer, ResumeEqualsAnUninterruptedRun) {

@@ -70,7 +70,8 @@ LocalEncoder::Step LocalEncoder::cell(nn::Tape<float>& t, Var input, Var h, Var 
   return s;
 }
 
-LocalEncoder::Run LocalEncoder::run(nn::Tape<float>& t, std::span<const Var> inputs, Rng& rng) {
+LocalEncoder::Run LocalEncoder::run(nn::Tape<float>& t, std::span<const Var> inputs, Rng& rng,
+                                    std::span<const int> valid_steps) {
   if (inputs.empty()) throw std::invalid_argument("local encoder: no inputs");
   const Eigen::Index N = t.value(inputs[0]).rows();
   const int H = config_.hidden;
@@ -78,13 +79,22 @@ LocalEncoder::Run LocalEncoder::run(nn::Tape<float>& t, std::span<const Var> inp
   entries.reserve(inputs.size() + 1);
   const LatentSpace& space = config_.latent;
   entries.push_back(space.sample(t, space.prior(t, N), rng));  // entry 0: the fixed prior
+  if (!valid_steps.empty() && Eigen::Index(valid_steps.size()) != N)
+    throw std::invalid_argument("local encoder: one valid step count per sequence");
   Var h = t.fill(N, H, 0.f), c = t.fill(N, H, 0.f), kl;
-  for (const Var input : inputs) {
+  for (size_t j = 0; j < inputs.size(); ++j) {
+    const Var input = inputs[j];
     if (t.value(input).cols() != input_dim())
       throw std::invalid_argument("local encoder: input has the wrong width");
     const Step s = cell(t, input, h, c, rng);
     entries.push_back(s.z);
-    kl = kl.id < 0 ? s.kl : t.add(kl, s.kl);
+    Var step_kl = s.kl;
+    if (!valid_steps.empty()) {  // padding after an early end adds no KL
+      mask_.resize(N, 1);
+      for (Eigen::Index i = 0; i < N; ++i) mask_(i, 0) = int(j) < valid_steps[size_t(i)] ? 1.f : 0.f;
+      step_kl = t.mul(step_kl, t.input(mask_));
+    }
+    kl = kl.id < 0 ? step_kl : t.add(kl, step_kl);
     h = s.h;
     c = s.c;
   }

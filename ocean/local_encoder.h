@@ -51,11 +51,13 @@ class LocalEncoder {
 
   /// Training: runs over inputs[j] (N, input_dim), j = 0..S-1, for N sequences from h_0 = 0.
   /// entries: (S + 1) N rows, entry-major (row e N + i is entry e of sequence i); kl: (N, 1),
-  /// each sequence's KL summed over its S steps.
+  /// each sequence's KL summed over its S steps, or over its first valid_steps[i] steps when
+  /// valid_steps is given (sequences that ended early: the later inputs are padding).
   struct Run {
     nn::Var entries, kl;
   };
-  Run run(nn::Tape<float>& tape, std::span<const nn::Var> inputs, Rng& rng);
+  Run run(nn::Tape<float>& tape, std::span<const nn::Var> inputs, Rng& rng,
+          std::span<const int> valid_steps = {});
 
   /// Rollouts: a new episode (h = 0, z = a draw from the fixed prior).
   void reset(Rng& rng);
@@ -87,6 +89,7 @@ class LocalEncoder {
 
   nn::Tape<float> tape_;  // rollouts
   nn::Mat h_, c_, z_, in_;
+  nn::Mat mask_;  // (N, 1) training: 1 where a step is valid
 };
 
 }  // namespace ocean

@@ -109,6 +109,14 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
     throw std::invalid_argument("OCEAN trains on whole trajectories: the batch has none");
   const int K = rows_per_task / L, N = T * K, tr = config_.local.temporal_resolution;
   const int S = L / tr;  // blocks consumed; entries 0..S cover every step and next step
+  const std::vector<int>& lengths = b.trajectory_lengths;
+  if (!lengths.empty() && int(lengths.size()) != N)
+    throw std::invalid_argument("OCEAN: the batch needs one length per trajectory");
+  bool padded = false;  // some trajectory ended early: mask its padding
+  for (const int len : lengths) {
+    if (len < 1 || len > L) throw std::invalid_argument("OCEAN: a trajectory length is out of range");
+    padded |= len < L;
+  }
   nn::Tape<float>& t = tape_;
   t.clear();
 
@@ -133,7 +141,12 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
   }
   if (inputs.empty())
     throw std::invalid_argument("OCEAN: trajectories shorter than the temporal resolution");
-  const LocalEncoder::Run run = local_.run(t, inputs, rng);
+  // Block j counts only if it lies inside the trajectory; padding never reaches the latents
+  // of real steps (causality), so only the KL and the loss rows need masking.
+  valid_blocks_.clear();
+  if (padded)
+    for (const int len : lengths) valid_blocks_.push_back(len / tr);
+  const LocalEncoder::Run run = local_.run(t, inputs, rng, valid_blocks_);
   // Step t of trajectory i uses entry floor(t / tr); its next state entry floor((t + 1) / tr).
   index_.resize(size_t(N) * size_t(L));
   for (int i = 0; i < N; ++i)
@@ -156,9 +169,29 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
     stats["kl_global"] = t.scalar(kl_global) / T;
   }
   stats["kl_local"] = t.scalar(kl_local) / T;
+  rl_used_ = &rl;
+  if (padded) {  // the critic and the actor train on the real transitions only
+    valid_rows_.clear();
+    for (int i = 0; i < N; ++i)
+      for (int s = 0; s < lengths[size_t(i)]; ++s) valid_rows_.push_back(i * L + s);
+    z = t.gather_rows(z, valid_rows_);
+    z_next = t.gather_rows(z_next, valid_rows_);
+    const int n = int(valid_rows_.size());
+    valid_rl_.resize(n, config_.obs_dim, config_.act_dim);
+    for (int r = 0; r < n; ++r) {
+      const int from = valid_rows_[size_t(r)];
+      valid_rl_.obs.row(r) = rl.obs.row(from);
+      valid_rl_.act.row(r) = rl.act.row(from);
+      valid_rl_.reward.row(r) = rl.reward.row(from);
+      valid_rl_.next_obs.row(r) = rl.next_obs.row(from);
+      valid_rl_.terminal.row(r) = rl.terminal.row(from);
+      valid_rl_.task_reward.row(r) = rl.task_reward.row(from);
+    }
+    rl_used_ = &valid_rl_;
+  }
   // Paper eq. 7: critic loss + kl_lambda (global KL + local KL).
   z_ = z;
-  const Var qf = sac_.critic_loss(t, rl, z, z_next, rng, stats);
+  const Var qf = sac_.critic_loss(t, *rl_used_, z, z_next, rng, stats);
   stats["kl"] = t.scalar(kl) / T;
   return t.add(qf, t.affine(kl, float(config_.kl_lambda)));
 }
@@ -178,7 +211,7 @@ TrainStats OceanAgent::train(const MetaBatch& batch, Rng& rng) {
   local_.adam().step();
   sac_.step_critics();
   // V (or alpha) and the policy see the critic's z for s, detached.
-  sac_.actor_step(batch.rl, tape_.value(z_), rng, stats);
+  sac_.actor_step(*rl_used_, tape_.value(z_), rng, stats);
   return stats;
 }
 

@@ -1,6 +1,7 @@
 // The OCEAN agent: a finite-difference check of its whole loss (paper eq. 7) through the VRNN,
 // a Dirichlet global block and a categorical local block; causality of the local latents in
-// training; the online local belief's reset and refresh schedule.
+// training; trajectories that ended early (padding changes nothing, the real rows still count);
+// the online local belief's reset and refresh schedule.
 #include "ocean/ocean_agent.h"
 
 #include <gtest/gtest.h>
@@ -126,6 +127,34 @@ TEST(OceanAgent, LocalLatentAtStepTIgnoresLaterTransitions) {
   const nn::Mat b = z_rows();
   EXPECT_EQ(a.topRows(t0 + 1), b.topRows(t0 + 1));  // steps 0..t0 unchanged
   EXPECT_NE(a.row(6), b.row(6));                    // step 6 uses block [4, 6)
+}
+
+TEST(OceanAgent, PaddingAfterAnEarlyEndChangesNothing) {
+  for (const int tr : {1, 2}) {
+    Rng init(3);
+    OceanAgent agent(tiny(true, tr), init);
+    MetaBatch batch = trajectory_batch(2, 6, 9);
+    batch.trajectory_lengths = {6, 3};  // task 1's trajectory ended after 3 steps
+    batch.rl.terminal(6 + 2, 0) = 1.f;
+    auto loss = [&](const MetaBatch& b) {
+      Rng rng(11);
+      TrainStats stats;
+      const nn::Var l = agent.record_loss(b, rng, stats);
+      return std::pair{agent.tape().scalar(l), agent.tape().value(agent.tape_z()).rows()};
+    };
+    const auto [base, rows] = loss(batch);
+    EXPECT_EQ(rows, 6 + 3) << "tr " << tr;  // the critic trains on the real rows only
+    MetaBatch garbage = batch;
+    for (int r = 6 + 3; r < 12; ++r) {
+      garbage.rl.obs.row(r).setConstant(50.f);
+      garbage.rl.reward(r, 0) = -1e3f;
+      garbage.rl.task_reward(r, 0) = 7.f;
+    }
+    EXPECT_EQ(loss(garbage).first, base) << "tr " << tr;
+    MetaBatch full = batch;
+    full.trajectory_lengths = {6, 6};  // counting the padding would change the loss
+    EXPECT_NE(loss(full).first, base) << "tr " << tr;
+  }
 }
 
 TEST(OceanAgent, OnlineBeliefResetsEachEpisodeAndRefreshesEveryTrSteps) {
