@@ -92,6 +92,17 @@ TEST(ReplayBuffer, WholeTrajectoriesInOrderWithPaddingAfterAnEarlyEnd) {
   EXPECT_GT(short_ones, 0);
   EXPECT_LT(short_ones, 8);
   EXPECT_THROW(b.sample_trajectories(rng, 1, 4, out, 0, lengths), std::logic_error);  // 5 > 4
+
+  ReplayBuffer ring(2, 1, 10);
+  add_trajectory(ring, 1, 6);
+  add_trajectory(ring, 2, 3);  // transitions 6..8
+  add_trajectory(ring, 3, 3);  // wraps: 9, 0, 1 (drops trajectory 1)
+  ASSERT_EQ(ring.num_trajectories(), 2u);
+  for (int draw = 0; draw < 8; ++draw) {
+    ring.sample_trajectories(rng, 1, 5, out, 0, lengths);
+    ASSERT_EQ(lengths[0], 3);
+    for (int t = 0; t < 5; ++t) EXPECT_EQ(out.obs(t, 1), float(std::min(t, 2)));
+  }
 }
 
 TEST(ReplayBuffer, SamplesAreUniformOverStoredTransitions) {

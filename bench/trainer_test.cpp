@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 namespace ocean::bench {
@@ -73,6 +74,7 @@ TEST(Trainer, SameSeedSameMetrics) {
 
 TEST(Trainer, TrajectoryDumpMatchesTheEvaluation) {
   Config c = tiny("dump");
+  c.num_evals = 2;  // rows carry (task, run, trajectory)
   std::ostringstream log;
   Trainer t(c);
   t.run(log, 1);
@@ -84,21 +86,27 @@ TEST(Trainer, TrajectoryDumpMatchesTheEvaluation) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "task,run,trajectory,step,stage,obs_0,obs_1,action_0,action_1,reward");
-  // Summing the reward column per (task, trajectory) gives the evaluation's returns.
-  std::map<std::pair<int, int>, double> sums;
+  // Summing the reward column per (task, run, trajectory) gives the evaluation's returns,
+  // which are ordered by (task, run).
+  std::map<std::tuple<int, int, int>, double> sums;
   int rows = 0;
   while (std::getline(in, line)) {
     std::vector<std::string> f;
     std::stringstream fields(line);
     for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
     ASSERT_EQ(f.size(), 10u) << line;
-    sums[{std::stoi(f[0]), std::stoi(f[2])}] += std::stod(f[9]);
+    sums[{std::stoi(f[0]), std::stoi(f[1]), std::stoi(f[2])}] += std::stod(f[9]);
     ++rows;
   }
-  EXPECT_EQ(rows, int(t.task_set().test.size()) * c.num_steps_per_eval);
-  for (size_t task = 0; task < dumped.returns.size(); ++task)
-    for (size_t k = 0; k < dumped.returns[task].size(); ++k)
-      EXPECT_NEAR((sums[{int(task), int(k)}]), dumped.returns[task][k], 1e-4) << task << " " << k;
+  const int tasks = int(t.task_set().test.size());
+  EXPECT_EQ(rows, tasks * c.num_evals * c.num_steps_per_eval);
+  ASSERT_EQ(dumped.returns.size(), size_t(tasks * c.num_evals));
+  for (int task = 0; task < tasks; ++task)
+    for (int run = 0; run < c.num_evals; ++run) {
+      const std::vector<double>& r = dumped.returns[size_t(task * c.num_evals + run)];
+      for (size_t k = 0; k < r.size(); ++k)
+        EXPECT_NEAR((sums[{task, run, int(k)}]), r[k], 1e-4) << task << " " << run << " " << k;
+    }
 }
 
 // OCEAN trains on whole trajectories; a falling humanoid ends most of them early.

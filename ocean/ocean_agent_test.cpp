@@ -154,6 +154,9 @@ TEST(OceanAgent, PaddingAfterAnEarlyEndChangesNothing) {
     MetaBatch full = batch;
     full.trajectory_lengths = {6, 6};  // counting the padding would change the loss
     EXPECT_NE(loss(full).first, base) << "tr " << tr;
+    MetaBatch no_end = batch;
+    no_end.rl.terminal(6 + 2, 0) = 0.f;  // the last real step's terminal flag is used
+    EXPECT_NE(loss(no_end).first, base) << "tr " << tr;
   }
 }
 
