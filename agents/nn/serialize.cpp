@@ -87,7 +87,13 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(path + ": cannot open " + tmp + " for writing");
-    write(out);
+    try {
+      write(out);
+    } catch (...) {  // the writer failed: nothing half-written stays behind
+      out.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
     out.flush();
     if (!out) {
       std::remove(tmp.c_str());

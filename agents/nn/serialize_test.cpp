@@ -1,4 +1,5 @@
-// Save/load of named parameter sets: round trip, truncation and mismatch errors, all-or-nothing.
+// Save/load of named parameter sets: round trip, truncation and mismatch errors, all-or-nothing;
+// atomic writes leave the old file and no temporary behind when the writer throws.
 #include "agents/nn/serialize.h"
 
 #include <gtest/gtest.h>
@@ -72,6 +73,23 @@ TEST(Serialize, MismatchedShapeOrNameIsAnError) {
   std::ofstream(path) << "garbage";
   EXPECT_NE(error_of(path, a.params()).find("bad magic"), std::string::npos);
   EXPECT_NE(error_of(temp_path("missing"), a.params()).find("cannot open"), std::string::npos);
+  std::remove(path.c_str());
+}
+
+TEST(Serialize, AtomicWriteKeepsTheOldFileWhenTheWriterThrows) {
+  const std::string path = temp_path("atomic");
+  write_file_atomic(path, [](std::ostream& out) { out << "old"; });
+  EXPECT_THROW(write_file_atomic(path,
+                                 [](std::ostream& out) {
+                                   out << "half";
+                                   throw std::runtime_error("writer failed");
+                                 }),
+               std::runtime_error);
+  std::ifstream in(path);
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "old");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   std::remove(path.c_str());
 }
 
