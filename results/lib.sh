@@ -53,24 +53,56 @@ grid_run() {
     echo "ocean binary: $OCEAN (git $(git rev-parse --short HEAD))"; } > "$OUT/logs/machine.txt"
 }
 
-# The first part of a result README: title, the command lines, the preset, machine and wall time.
-# Usage: readme_head TITLE SCRIPT
-readme_head() {
+# Parts of a result README (the scripts print them inside { ... } > README.md).
+# readme_commands TITLE SCRIPT: the title and the command lines that made the runs.
+readme_commands() {
   echo "# $1"
   echo
   echo "Made by \`bash $2\` (\`--plot-only\` re-plots from \`runs/*.csv\`), which runs these (the machine section says how many at a time):"
   echo
   sed 's/^/    /' "$OUT/logs/commands.txt"
   echo
+}
+
+# readme_preset: the preset file.
+readme_preset() {
   echo "Preset \`$PRESET\`:"
   echo
   echo '```json'
   cat "$PRESET"
   echo '```'
   echo
+}
+
+# readme_machine: the machine and the wall times.
+readme_machine() {
   echo "## Machine and wall time"
   echo
   sed 's/^/    /' "$OUT/logs/machine.txt"
   sed 's/^/    /' "$OUT/logs/wall_times.txt"
   echo
+}
+
+# readme_head TITLE SCRIPT: commands, preset, machine.
+readme_head() {
+  readme_commands "$1" "$2"
+  readme_preset
+  readme_machine
+}
+
+# readme_returns WHAT [--plot-table]: the test-return section (plot, table.md, and with
+# --plot-table plot.py's table_plot.md); WHAT says which return is the score.
+readme_returns() {
+  echo "## Test-task return ($1)"
+  echo
+  echo "![test return vs env steps](test_return.svg)"
+  echo
+  cat "$OUT/table.md"
+  echo
+  if [[ "${2:-}" == --plot-table ]]; then
+    echo "plot.py's table (final iteration over seeds):"
+    echo
+    cat "$OUT/table_plot.md"
+    echo
+  fi
 }

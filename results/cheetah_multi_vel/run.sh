@@ -41,16 +41,7 @@ python3 results/point_robot_latents/table.py "$OUT/runs" pearl stochastic-pearl 
 
 {
   readme_head "Cheetah-Multi-Vel(-1, 3): OCEAN vs PEARL vs Stochastic PEARL, reduced scale (issue 7)" results/cheetah_multi_vel/run.sh
-  echo "## Test-task return (PEARL's score: mean over test tasks of the last eval trajectory's return)"
-  echo
-  echo "![test return vs env steps](test_return.svg)"
-  echo
-  cat "$OUT/table.md"
-  echo
-  echo "plot.py's table (final iteration over seeds):"
-  echo
-  cat "$OUT/table_plot.md"
-  echo
+  readme_returns "PEARL's score: mean over test tasks of the last eval trajectory's return" --plot-table
   echo "First eval trajectory of each test task (global z from the prior; OCEAN's local latent still adapts within it):"
   echo
   echo "![traj0](test_return_traj0.svg)"

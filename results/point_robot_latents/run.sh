@@ -75,12 +75,8 @@ PY
 )
 
 {
-  echo "# Point robot with Beta(0.2, 0.2) goals: Gaussian vs categorical vs Dirichlet global latents (issue 7)"
-  echo
-  echo "Made by \`bash results/point_robot_latents/run.sh${DENSE_FLAG:-}\` (\`--plot-only\` re-plots from \`runs/*.csv\`), which runs these (the machine section says how many at a time):"
-  echo
-  sed 's/^/    /' "$OUT/logs/commands.txt"
-  echo
+  readme_commands "Point robot with Beta(0.2, 0.2) goals: Gaussian vs categorical vs Dirichlet global latents (issue 7)" \
+    "results/point_robot_latents/run.sh${DENSE_FLAG:-}"
   echo "$TASK_LINE"
   echo "agent \`pearl\` (global latent only) with \`product=weighted\`; latents of 6 numbers: Gaussian 1x6, categorical 3x2, Dirichlet 3x2."
   echo
@@ -90,20 +86,8 @@ PY
   echo "|---|---|---|"
   echo "$DIFF"
   echo
-  echo "## Machine and wall time"
-  echo
-  sed 's/^/    /' "$OUT/logs/machine.txt"; sed 's/^/    /' "$OUT/logs/wall_times.txt"
-  echo
-  echo "## Test-task return (PEARL's score: mean over test tasks of the last eval trajectory's return)"
-  echo
-  echo "![test return vs env steps](test_return.svg)"
-  echo
-  cat "$OUT/table.md"
-  echo
-  echo "plot.py's table (final iteration over seeds):"
-  echo
-  cat "$OUT/table_plot.md"
-  echo
+  readme_machine
+  readme_returns "PEARL's score: mean over test tasks of the last eval trajectory's return" --plot-table
   echo "Diagnostics, last 20 iterations, mean over seeds (\`results/point_robot_latents/diag.py\`; traj k = k-th eval trajectory of each test task):"
   echo
   python3 results/point_robot_latents/diag.py "$OUT/runs" gaussian categorical dirichlet

@@ -35,12 +35,7 @@ python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return --band std \
 python3 results/point_robot_latents/table.py "$OUT/runs" "${NAMES[@]}" > "$OUT/table.md"
 {
   readme_head "Two-stage point robot: OCEAN and its ablations vs PEARL and Stochastic PEARL (issue 7)" results/two_stage_point_robot/run.sh
-  echo "## Test-task return (the last of two eval episodes per test task; standing still scores -40)"
-  echo
-  echo "![test return vs env steps](test_return.svg)"
-  echo
-  cat "$OUT/table.md"
-  echo
+  readme_returns "the last of two eval episodes per test task; standing still scores -40"
   echo "Diagnostics, last 20 iterations, mean over seeds (traj k = k-th eval episode of each test task):"
   echo
   python3 results/point_robot_latents/diag.py "$OUT/runs" "${NAMES[@]}"
