@@ -14,6 +14,19 @@ void TransitionBatch::resize(int rows, int obs_dim, int act_dim) {
   task_reward.resize(rows, 1);
 }
 
+void TransitionBatch::gather_rows(const TransitionBatch& from, std::span<const int> rows) {
+  resize(int(rows.size()), int(from.obs.cols()), int(from.act.cols()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Index i = Eigen::Index(r), f = rows[r];
+    obs.row(i) = from.obs.row(f);
+    act.row(i) = from.act.row(f);
+    reward.row(i) = from.reward.row(f);
+    next_obs.row(i) = from.next_obs.row(f);
+    terminal.row(i) = from.terminal.row(f);
+    task_reward.row(i) = from.task_reward.row(f);
+  }
+}
+
 ReplayBuffer::ReplayBuffer(int obs_dim, int act_dim, size_t capacity)
     : obs_dim_(obs_dim), act_dim_(act_dim), capacity_(capacity) {
   if (capacity == 0) throw std::invalid_argument("ReplayBuffer: capacity must be positive");

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <deque>
+#include <span>
 #include <vector>
 
 #include "agents/binary_io.h"
@@ -37,6 +38,8 @@ struct TransitionBatch {
   nn::Mat task_reward;  // (B, 1): the task's own reward (context features; see ReplayBuffer::add)
   /// Sizes every matrix for `rows` rows (no allocation when the shape is unchanged).
   void resize(int rows, int obs_dim, int act_dim);
+  /// Becomes rows[0], rows[1], ... of `from` (every field).
+  void gather_rows(const TransitionBatch& from, std::span<const int> rows);
 };
 
 class ReplayBuffer {

@@ -176,17 +176,7 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
       for (int s = 0; s < lengths[size_t(i)]; ++s) valid_rows_.push_back(i * L + s);
     z = t.gather_rows(z, valid_rows_);
     z_next = t.gather_rows(z_next, valid_rows_);
-    const int n = int(valid_rows_.size());
-    valid_rl_.resize(n, config_.obs_dim, config_.act_dim);
-    for (int r = 0; r < n; ++r) {
-      const int from = valid_rows_[size_t(r)];
-      valid_rl_.obs.row(r) = rl.obs.row(from);
-      valid_rl_.act.row(r) = rl.act.row(from);
-      valid_rl_.reward.row(r) = rl.reward.row(from);
-      valid_rl_.next_obs.row(r) = rl.next_obs.row(from);
-      valid_rl_.terminal.row(r) = rl.terminal.row(from);
-      valid_rl_.task_reward.row(r) = rl.task_reward.row(from);
-    }
+    valid_rl_.gather_rows(rl, valid_rows_);
     rl_used_ = &valid_rl_;
   }
   // Paper eq. 7: critic loss + kl_lambda (global KL + local KL).
