@@ -53,6 +53,7 @@ add_subdirectory(agents)
 add_subdirectory(sim)
 add_subdirectory(tasks)
 add_subdirectory(ocean)
+add_subdirectory(baselines)
 add_subdirectory(bench)
 
 if(OCEAN_BUILD_TESTS)

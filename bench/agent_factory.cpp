@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "ocean/context_agent.h"
+#include "baselines/context_agent.h"
 #include "ocean/ocean_agent.h"
 
 namespace ocean::bench {

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "agents/nn/layers.h"
-#include "ocean/context_agent.h"
+#include "baselines/context_agent.h"
 #include "tasks/registry.h"
 
 namespace ocean::bench {

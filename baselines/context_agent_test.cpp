@@ -1,6 +1,6 @@
 // The context agent: belief from context, z per trajectory (PEARL) or per step (Stochastic
 // PEARL), a finite training step that moves the encoder, and a bit-exact save/load.
-#include "ocean/context_agent.h"
+#include "baselines/context_agent.h"
 
 #include <gtest/gtest.h>
 

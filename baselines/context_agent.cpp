@@ -1,4 +1,4 @@
-#include "ocean/context_agent.h"
+#include "baselines/context_agent.h"
 
 #include <cmath>
 #include <stdexcept>
