@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "agents/nn/gradcheck.h"
 
 namespace ocean {
@@ -206,6 +208,29 @@ TEST(Rl2Agent, EpisodeCreditDiffersFromTrialCreditOnlyBeforeTheBoundary) {
       EXPECT_FLOAT_EQ(agent.returns()[1], 0.0f);
     EXPECT_FLOAT_EQ(agent.returns()[2], float(c.gamma));
   }
+}
+
+// A non-finite loss (here from a NaN reward) throws, naming the loss, before any parameter moves.
+TEST(Rl2Agent, NonFiniteLossThrowsBeforeAnyStep) {
+  Rng init(10);
+  Rl2Agent agent(small(Rl2Cell::kGru, Rl2Baseline::kRecurrent), init);
+  TrialBatch b;
+  b.resize(2, 3, kObs, kAct);
+  b.steps = {3, 2};
+  b.episode_end = {0, 0, 1, 0, 1, 0};
+  b.episode_step = {0, 1, 2, 0, 1, 0};
+  b.obs.setConstant(0.1f);
+  b.act.setConstant(0.2f);
+  b.reward = {0, std::nanf(""), 1, 0, 1, 0};
+  const nn::Mat before = agent.net().params()[0]->value;
+  Rng rng(11);
+  try {
+    agent.train_trials(b, rng);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite rl2 PPO loss"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ((agent.net().params()[0]->value - before).norm(), 0.0f);
 }
 
 }  // namespace

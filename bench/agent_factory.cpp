@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "baselines/context_agent.h"
+#include "baselines/rl2_agent.h"
 #include "ocean/ocean_agent.h"
 
 namespace ocean::bench {
@@ -41,10 +42,34 @@ std::unique_ptr<MetaAgent> make_ocean(const Config& c, int obs_dim, int act_dim,
   return std::make_unique<OceanAgent>(std::move(a), rng);
 }
 
+std::unique_ptr<MetaAgent> make_rl2(const Config& c, int obs_dim, int act_dim, Rng& rng) {
+  Rl2Config a;
+  a.obs_dim = obs_dim;
+  a.act_dim = act_dim;
+  a.cell = c.rl2_cell == "lstm" ? Rl2Cell::kLstm : Rl2Cell::kGru;
+  a.hidden = c.rl2_hidden;
+  a.reward_input = c.rl2_reward_input;
+  a.init_std = c.rl2_init_std;
+  a.lr = c.lr;
+  a.gamma = c.gamma;
+  a.gae_lambda = c.gae_lambda;
+  a.clip = c.rl2_clip;
+  a.entropy = c.rl2_entropy;
+  a.epochs = c.rl2_epochs;
+  a.minibatch = c.rl2_minibatch;
+  a.bptt = c.rl2_bptt;
+  a.credit = c.rl2_credit == "episode" ? Rl2Credit::kEpisode : Rl2Credit::kTrial;
+  a.baseline = c.rl2_baseline == "recurrent" ? Rl2Baseline::kRecurrent : Rl2Baseline::kLinear;
+  a.fit_per_task = c.rl2_baseline_fit == "task";
+  a.normalize_advantages = c.rl2_normalize_advantages;
+  return std::make_unique<Rl2Agent>(a, rng);
+}
+
 }  // namespace
 
 std::unique_ptr<MetaAgent> make_agent(const Config& c, int obs_dim, int act_dim, Rng& rng) {
   if (c.agent.rfind("ocean", 0) == 0) return make_ocean(c, obs_dim, act_dim, rng);
+  if (c.agent == "rl2") return make_rl2(c, obs_dim, act_dim, rng);
   ContextAgentConfig a;
   a.obs_dim = obs_dim;
   a.act_dim = act_dim;

@@ -24,7 +24,7 @@ std::vector<Field> fields(Config& c) {
       {"task", &c.task, "registered task family (see `ocean tasks`)"},
       {"task_params", &c.task_params, "the family's parameters (JSON object)"},
       {"seed", &c.seed, "seeds task sets, networks, sampling"},
-      {"agent", &c.agent, "pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global"},
+      {"agent", &c.agent, "pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global | rl2"},
       {"critic", &c.critic, "v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)"},
       {"latent", &c.latent, "global latent space: list of {family, groups, dim}"},
       {"product", &c.product, "product of experts: plain (PEARL) | weighted (OCEAN)"},
@@ -46,6 +46,26 @@ std::vector<Field> fields(Config& c) {
       {"policy_mean_reg", &c.policy_mean_reg, "weight of mean(mu^2) in the policy loss"},
       {"policy_std_reg", &c.policy_std_reg, "weight of mean(log sigma^2) in the policy loss"},
       {"max_grad_norm", &c.max_grad_norm, "clip each network's gradient norm (0: off)"},
+      {"episodes_per_trial", &c.episodes_per_trial,
+       "RL2: episodes per trial (hidden state reset only at a trial's start)"},
+      {"rl2_cell", &c.rl2_cell, "RL2: gru | lstm"},
+      {"rl2_hidden", &c.rl2_hidden, "RL2: width of the recurrent cell"},
+      {"rl2_trials", &c.rl2_trials, "RL2: trials collected per iteration"},
+      {"rl2_epochs", &c.rl2_epochs, "RL2: PPO epochs per iteration"},
+      {"rl2_minibatch", &c.rl2_minibatch, "RL2: trials per Adam step (0: all, one per epoch)"},
+      {"rl2_bptt", &c.rl2_bptt, "RL2: truncated BPTT length in steps (0: the whole trial)"},
+      {"rl2_clip", &c.rl2_clip, "RL2: PPO clip range epsilon"},
+      {"gae_lambda", &c.gae_lambda, "RL2: GAE lambda"},
+      {"rl2_credit", &c.rl2_credit,
+       "RL2: trial (returns, GAE across the trial) | episode (cut at episode ends, ProMP)"},
+      {"rl2_baseline", &c.rl2_baseline, "RL2: linear (feature baseline) | recurrent (learned)"},
+      {"rl2_baseline_fit", &c.rl2_baseline_fit,
+       "RL2: linear baseline fit on the batch (garage) | per task (ProMP)"},
+      {"rl2_normalize_advantages", &c.rl2_normalize_advantages,
+       "RL2: standardise advantages per task (ProMP)"},
+      {"rl2_entropy", &c.rl2_entropy, "RL2: weight of the policy entropy subtracted from the loss"},
+      {"rl2_init_std", &c.rl2_init_std, "RL2: initial action std"},
+      {"rl2_reward_input", &c.rl2_reward_input, "RL2: false zeroes the previous-reward input"},
       {"num_iterations", &c.num_iterations, "meta-training iterations"},
       {"num_initial_steps", &c.num_initial_steps, "steps per train task before training"},
       {"num_tasks_sample", &c.num_tasks_sample, "tasks collected per iteration"},
@@ -167,10 +187,28 @@ void validate(const Config& c) {
     if (!ok) throw std::invalid_argument(std::string("config key '") + key + "': " + why);
   };
   require(c.agent == "pearl" || c.agent == "stochastic-pearl" || c.agent == "ocean" ||
-              c.agent == "ocean-rnn" || c.agent == "ocean-no-global",
+              c.agent == "ocean-rnn" || c.agent == "ocean-no-global" || c.agent == "rl2",
           "agent",
           "unknown agent '" + c.agent +
-              "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global)");
+              "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global, rl2)");
+  auto one_of = [&](const std::string& v, const char* key, const char* a, const char* b) {
+    require(v == a || v == b, key,
+            "unknown value '" + v + "' (expected " + a + ", " + b + ")");
+  };
+  one_of(c.rl2_cell, "rl2_cell", "gru", "lstm");
+  one_of(c.rl2_credit, "rl2_credit", "trial", "episode");
+  one_of(c.rl2_baseline, "rl2_baseline", "linear", "recurrent");
+  one_of(c.rl2_baseline_fit, "rl2_baseline_fit", "batch", "task");
+  require(c.episodes_per_trial >= 1, "episodes_per_trial", "must be at least 1");
+  require(c.rl2_hidden > 0, "rl2_hidden", "must be positive");
+  require(c.rl2_trials > 0, "rl2_trials", "must be positive");
+  require(c.rl2_epochs > 0, "rl2_epochs", "must be positive");
+  require(c.rl2_minibatch >= 0, "rl2_minibatch", "must be non-negative");
+  require(c.rl2_bptt >= 0, "rl2_bptt", "must be non-negative");
+  require(c.rl2_clip > 0, "rl2_clip", "must be positive");
+  require(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", "must lie in [0, 1]");
+  require(c.rl2_entropy >= 0, "rl2_entropy", "must be non-negative");
+  require(c.rl2_init_std > 0, "rl2_init_std", "must be positive");
   require(c.tr_input == "every" || c.tr_input == "block", "tr_input",
           "unknown input mode '" + c.tr_input + "' (expected every, block)");
   require(c.temporal_resolution >= 1, "temporal_resolution", "must be at least 1");

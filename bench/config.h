@@ -17,7 +17,8 @@ struct Config {
   int seed = 0;                                           // seeds task sets, networks, sampling
 
   // ---- agent ----
-  std::string agent = "pearl";  // pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global
+  std::string agent = "pearl";  // pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global |
+                                // rl2
   std::string critic = "v";     // v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)
   nlohmann::json latent = nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":5}])");
   std::string product = "plain";         // product of experts: plain (PEARL) | weighted (OCEAN)
@@ -41,6 +42,24 @@ struct Config {
   double policy_mean_reg = 1e-3;  // weight of mean(mu^2) in the policy loss (v critic)
   double policy_std_reg = 1e-3;   // weight of mean(log sigma^2) in the policy loss (v critic)
   double max_grad_norm = 0.0;     // clip each network's gradient norm (0: off)
+
+  // ---- RL2 (on-policy; lr and gamma above are shared) ----
+  int episodes_per_trial = 2;              // RL2: episodes per trial (hidden state reset per trial)
+  std::string rl2_cell = "gru";            // RL2: gru | lstm
+  int rl2_hidden = 64;                     // RL2: width of the recurrent cell
+  int rl2_trials = 10;                     // RL2: trials collected per iteration
+  int rl2_epochs = 10;                     // RL2: PPO epochs per iteration
+  int rl2_minibatch = 32;                  // RL2: trials per Adam step (0: all, one per epoch)
+  int rl2_bptt = 0;                        // RL2: truncated BPTT length (0: the whole trial)
+  double rl2_clip = 0.2;                   // RL2: PPO clip range
+  double gae_lambda = 0.95;                // RL2: GAE lambda
+  std::string rl2_credit = "trial";        // RL2: trial (returns cross episodes) | episode
+  std::string rl2_baseline = "linear";     // RL2: linear (feature baseline) | recurrent
+  std::string rl2_baseline_fit = "batch";  // RL2: linear baseline fit on the batch | per task
+  bool rl2_normalize_advantages = false;   // RL2: standardise advantages per task
+  double rl2_entropy = 0.0;                // RL2: weight of the entropy bonus in the loss
+  double rl2_init_std = 1.0;               // RL2: initial action std
+  bool rl2_reward_input = true;            // RL2: false zeroes the previous-reward input
 
   // ---- meta-training loop (PEARL Alg. 1) ----
   int num_iterations = 500;                // meta-training iterations

@@ -1,13 +1,16 @@
 # The shared harness: config, metrics, the meta-training loop, evaluation, checkpoints.
 add_library(ocean_harness
     ${CMAKE_CURRENT_LIST_DIR}/config.cpp ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/trainer.cpp ${CMAKE_CURRENT_LIST_DIR}/agent_factory.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/trainer.cpp ${CMAKE_CURRENT_LIST_DIR}/on_policy.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/agent_factory.cpp
     ${CMAKE_CURRENT_LIST_DIR}/micro.cpp)
-target_link_libraries(ocean_harness PUBLIC ocean_baselines ocean_agent ocean_tasks nlohmann_json::nlohmann_json)
+target_link_libraries(ocean_harness PUBLIC ocean_baselines ocean_rl2 ocean_agent ocean_tasks nlohmann_json::nlohmann_json)
 ocean_add_test(config_test ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp ocean_harness)
 ocean_add_test(trainer_test ${CMAKE_CURRENT_LIST_DIR}/trainer_test.cpp ocean_harness)
+ocean_add_test(on_policy_test ${CMAKE_CURRENT_LIST_DIR}/on_policy_test.cpp ocean_harness)
 ocean_add_test(ocean_vs_pearl_test ${CMAKE_CURRENT_LIST_DIR}/ocean_vs_pearl_test.cpp ocean_harness)
-if(TARGET ocean_vs_pearl_test)
-  target_compile_definitions(ocean_vs_pearl_test PRIVATE
-    OCEAN_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets")
-endif()
+foreach(t IN ITEMS ocean_vs_pearl_test on_policy_test)
+  if(TARGET ${t})
+    target_compile_definitions(${t} PRIVATE OCEAN_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets")
+  endif()
+endforeach()

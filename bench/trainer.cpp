@@ -89,25 +89,30 @@ Trainer::Trainer(Config config, bool fresh)
   const tasks::EnvDims dims = family_->dims();
   max_path_ = config_.max_path_length > 0 ? std::min(config_.max_path_length, dims.max_steps)
                                           : dims.max_steps;
-  for (const tasks::Task& t : task_set_.train) {
-    train_envs_.push_back(family_->make_env(t));
-    rl_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
-    enc_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
-  }
   Rng init(uint64_t(config_.seed) * 4);
   agent_ = make_agent(config_, dims.obs_dim, dims.act_dim, init);
   obs_.resize(dims.obs_dim);
   next_obs_.resize(dims.obs_dim);
   act_.resize(dims.act_dim);
-  batch_.tasks = config_.meta_batch;
-  batch_.context_rows = config_.embedding_batch_size;
-  batch_.rl_rows = config_.batch_size;
-  if (agent_->trains_on_trajectories()) {  // OCEAN: ceil(batch / length) whole trajectories
-    batch_.trajectory_length = max_path_;
-    batch_.rl_rows = (config_.batch_size + max_path_ - 1) / max_path_ * max_path_;
+  on_policy_ = dynamic_cast<OnPolicyAgent*>(agent_.get());
+  if (on_policy_) {
+    init_on_policy();  // bench/on_policy.cpp
+  } else {
+    for (const tasks::Task& t : task_set_.train) {
+      train_envs_.push_back(family_->make_env(t));
+      rl_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
+      enc_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
+    }
+    batch_.tasks = config_.meta_batch;
+    batch_.context_rows = config_.embedding_batch_size;
+    batch_.rl_rows = config_.batch_size;
+    if (agent_->trains_on_trajectories()) {  // OCEAN: ceil(batch / length) whole trajectories
+      batch_.trajectory_length = max_path_;
+      batch_.rl_rows = (config_.batch_size + max_path_ - 1) / max_path_ * max_path_;
+    }
+    batch_.context.resize(batch_.tasks * batch_.context_rows, agent_->context_dim());
+    batch_.rl.resize(batch_.tasks * batch_.rl_rows, dims.obs_dim, dims.act_dim);
   }
-  batch_.context.resize(batch_.tasks * batch_.context_rows, agent_->context_dim());
-  batch_.rl.resize(batch_.tasks * batch_.rl_rows, dims.obs_dim, dims.act_dim);
 
   std::filesystem::create_directories(config_.run_dir);
   log_ = std::make_unique<MetricsLog>(config_.run_dir);
@@ -191,7 +196,7 @@ void Trainer::collect(int task, int steps, bool update_posterior, bool add_to_en
 }
 
 Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed,
-                             std::ostream* trajectories) {
+                             std::ostream* trajectories, bool deterministic) {
   Rng rng(seed);
   Evaluation e;
   std::unique_ptr<tasks::Env> env;
@@ -214,7 +219,8 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
       for (int n = 0; n < config_.num_steps_per_eval;) {
         log.run = run;
         log.trajectory = int(returns.size());
-        const Rollout r = rollout(*env, true, rng, nullptr, nullptr, trajectories ? &log : nullptr);
+        const Rollout r =
+            rollout(*env, deterministic, rng, nullptr, nullptr, trajectories ? &log : nullptr);
         n += r.steps;
         returns.push_back(r.ret);
         if (int(returns.size()) >= config_.num_exp_traj_eval)
@@ -248,51 +254,63 @@ void Trainer::train_step(Row& sums) {
   ++train_steps_;
 }
 
-void Trainer::run(std::ostream& progress, int stop_after) {
+// PEARL Alg. 1, lines 3-13: collection into the replay buffers, then the gradient steps.
+void Trainer::off_policy_iteration(Row& metrics, Row& timing) {
   const int num_train = int(task_set_.train.size());
+  const auto t0 = Clock::now();
+  if (iteration_ == 0)  // PEARL: every train task collects from the prior first
+    for (int task = 0; task < num_train; ++task)
+      collect(task, config_.num_initial_steps, false, true);
+  for (int i = 0; i < config_.num_tasks_sample; ++i) {
+    int task;
+    if (config_.sample_tasks_with_replacement) {
+      task = int(rng_tasks_.below(uint64_t(num_train)));
+    } else {  // OCEAN: without replacement, a fresh shuffled pass when one runs out
+      if (task_order_.empty()) {
+        for (int k = num_train - 1; k >= 0; --k) task_order_.push_back(k);
+        for (int k = num_train - 1; k > 0; --k)
+          std::swap(task_order_[k], task_order_[rng_tasks_.below(uint64_t(k + 1))]);
+      }
+      task = task_order_.back();
+      task_order_.pop_back();
+    }
+    enc_[task].clear();
+    if (config_.num_steps_prior > 0) collect(task, config_.num_steps_prior, false, true);
+    if (config_.num_steps_posterior > 0) collect(task, config_.num_steps_posterior, true, true);
+    if (config_.num_extra_rl_steps_posterior > 0)
+      collect(task, config_.num_extra_rl_steps_posterior, true, false);
+  }
+  const double sample_s = seconds_since(t0);
+
+  const auto t1 = Clock::now();
+  Row sums;
+  try {
+    for (int s = 0; s < config_.num_train_steps_per_itr; ++s) train_step(sums);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("iteration " + std::to_string(iteration_) + ", train step " +
+                             std::to_string(train_steps_) + ": " + e.what() +
+                             "; the run stopped, its last checkpoint is intact");
+  }
+  const double train_s = seconds_since(t1);
+  for (const auto& [k, v] : sums) metrics[k] = v / std::max(1, config_.num_train_steps_per_itr);
+  timing["sample_seconds"] = sample_s;
+  timing["train_seconds"] = train_s;
+  timing["updates_per_second"] = config_.num_train_steps_per_itr / std::max(train_s, 1e-9);
+}
+
+void Trainer::run(std::ostream& progress, int stop_after) {
   const int last = stop_after >= 0 ? std::min(config_.num_iterations, iteration_ + stop_after)
                                    : config_.num_iterations;
   const auto run_start = Clock::now();
   const int first = iteration_;
   while (iteration_ < last) {
     Row metrics, timing;
-    const auto t0 = Clock::now();
     const long steps_before = env_steps_;
-    if (iteration_ == 0)  // PEARL: every train task collects from the prior first
-      for (int task = 0; task < num_train; ++task)
-        collect(task, config_.num_initial_steps, false, true);
-    for (int i = 0; i < config_.num_tasks_sample; ++i) {
-      int task;
-      if (config_.sample_tasks_with_replacement) {
-        task = int(rng_tasks_.below(uint64_t(num_train)));
-      } else {  // OCEAN: without replacement, a fresh shuffled pass when one runs out
-        if (task_order_.empty()) {
-          for (int k = num_train - 1; k >= 0; --k) task_order_.push_back(k);
-          for (int k = num_train - 1; k > 0; --k)
-            std::swap(task_order_[k], task_order_[rng_tasks_.below(uint64_t(k + 1))]);
-        }
-        task = task_order_.back();
-        task_order_.pop_back();
-      }
-      enc_[task].clear();
-      if (config_.num_steps_prior > 0) collect(task, config_.num_steps_prior, false, true);
-      if (config_.num_steps_posterior > 0) collect(task, config_.num_steps_posterior, true, true);
-      if (config_.num_extra_rl_steps_posterior > 0)
-        collect(task, config_.num_extra_rl_steps_posterior, true, false);
-    }
-    const double sample_s = seconds_since(t0);
-
-    const auto t1 = Clock::now();
-    Row sums;
-    try {
-      for (int s = 0; s < config_.num_train_steps_per_itr; ++s) train_step(sums);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error("iteration " + std::to_string(iteration_) + ", train step " +
-                               std::to_string(train_steps_) + ": " + e.what() +
-                               "; the run stopped, its last checkpoint is intact");
-    }
-    const double train_s = seconds_since(t1);
-    for (const auto& [k, v] : sums) metrics[k] = v / std::max(1, config_.num_train_steps_per_itr);
+    if (on_policy_)
+      on_policy_iteration(metrics, timing);  // bench/on_policy.cpp
+    else
+      off_policy_iteration(metrics, timing);
+    const double sample_s = timing["sample_seconds"], train_s = timing["train_seconds"];
 
     const auto t2 = Clock::now();
     ++iteration_;
@@ -313,14 +331,12 @@ void Trainer::run(std::ostream& progress, int stop_after) {
                                               task_set_.train.begin() + long(n));
         metrics["train_return"] = evaluate(subset, seed + 1).final_return();
       }
+      if (on_policy_) evaluate_stochastic(metrics, seed + 2);
     }
     const double eval_s = seconds_since(t2);
     timing["iteration"] = iteration_;
-    timing["sample_seconds"] = sample_s;
-    timing["train_seconds"] = train_s;
     timing["eval_seconds"] = eval_s;
     timing["env_steps_per_second"] = double(env_steps_ - steps_before) / std::max(sample_s, 1e-9);
-    timing["updates_per_second"] = config_.num_train_steps_per_itr / std::max(train_s, 1e-9);
     log_->append(metrics, timing);
     if ((config_.checkpoint_every > 0 && iteration_ % config_.checkpoint_every == 0) ||
         iteration_ == last)

@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "agents/meta_agent.h"
+#include "agents/on_policy_agent.h"
 #include "agents/replay_buffer.h"
 #include "bench/config.h"
 #include "bench/metrics.h"
+#include "tasks/batch_env.h"
 #include "tasks/family.h"
 
 namespace ocean::bench {
@@ -41,12 +43,13 @@ class Trainer {
   /// printing a progress line per iteration to `progress`. Throws std::runtime_error naming the
   /// iteration and the loss when a loss is not finite; the last checkpoint stays as it was.
   void run(std::ostream& progress, int stop_after = -1);
-  /// PEARL's evaluation on `tasks` (deterministic actions, online posterior) from an Rng
-  /// seeded by `seed`, so evaluating never disturbs training. With `trajectories`, every step
-  /// is also written there as a CSV row (header first): task, run, trajectory, step, the stage
-  /// rewarded, obs, action, reward.
+  /// PEARL's evaluation on `tasks` (deterministic actions unless `deterministic` is false,
+  /// online posterior; RL2: one trial per run, the hidden state carried across its episodes)
+  /// from an Rng seeded by `seed`, so evaluating never disturbs training. With `trajectories`,
+  /// every step is also written there as a CSV row (header first): task, run, trajectory, step,
+  /// the stage rewarded, obs, action, reward.
   Evaluation evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed,
-                      std::ostream* trajectories = nullptr);
+                      std::ostream* trajectories = nullptr, bool deterministic = true);
 
   const Config& config() const { return config_; }
   const tasks::TaskSet& task_set() const { return task_set_; }
@@ -69,6 +72,16 @@ class Trainer {
                   ReplayBuffer* enc, const StepLog* log = nullptr);
   void collect(int task, int steps, bool update_posterior, bool add_to_enc);
   void train_step(Row& sums);
+  // One iteration's collection and training: metrics (losses) and timing (sample_seconds,
+  // train_seconds, updates_per_second).
+  void off_policy_iteration(Row& metrics, Row& timing);
+  // ---- on-policy agents (RL2), in bench/on_policy.cpp ----
+  void init_on_policy();
+  void on_policy_iteration(Row& metrics, Row& timing);
+  // Runs the iteration's trials on the batch env; returns the mean episode return.
+  double collect_trials();
+  // Stochastic-policy test returns: test_return_stochastic and its _traj{k} columns.
+  void evaluate_stochastic(Row& metrics, uint64_t seed);
   void save_checkpoint() const;
   void load_checkpoint(const std::string& path);
   uint64_t next_env_seed() { return config_.seed * 1000003ULL + env_seeds_++; }
@@ -88,6 +101,10 @@ class Trainer {
   MetaBatch batch_;
   std::vector<int> task_order_;  // sampling without replacement: a shuffled pass over tasks
   std::vector<float> obs_, next_obs_, act_;
+  OnPolicyAgent* on_policy_ = nullptr;          // agent_, when it learns on-policy
+  std::unique_ptr<tasks::BatchEnv> trial_envs_;  // one env per trial of an iteration
+  TrialBatch trials_;
+  std::vector<float> trial_act_;                // (trials, act_dim)
 };
 
 }  // namespace ocean::bench
