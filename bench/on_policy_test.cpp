@@ -87,14 +87,15 @@ TEST(OnPolicy, EpisodesThatEndEarlyAreMasked) {
 // The learning test of the RL2 issue, on the two-stage point robot of
 // results/presets/two-stage-point-robot.json (seed 1; goal (1, 0) or (-1, 0), possibly jumping
 // to the other side at step 20 of 40; standing still scores -40, straight to each active goal
-// -14.0) with the RL2 settings of results/two_stage_point_robot/run.sh, 60 iterations of 32
-// two-episode trials (153,600 env steps). RL2 must end above -28 and 4 above the same RL2 with
-// its reward input zeroed, which cannot tell the tasks apart. Measured: -24.16 against -32.29.
+// -14.0) with the RL2 settings of results/two_stage_point_robot/run.sh (the preset's shared
+// lr 1e-3 and gamma 0.9; 32 two-episode trials per iteration, 5 epochs of minibatches of 8
+// trials), 60 iterations (153,600 env steps). RL2 must end above -24 and 6 above the same RL2
+// with its reward input zeroed, which cannot tell the tasks apart. Measured: -17.89 against
+// -38.73.
 double final_return(bool reward_input) {
   Config c = load_config(OCEAN_PRESETS_DIR "/two-stage-point-robot.json");
-  for (const char* o : {"agent=rl2", "episodes_per_trial=2", "num_steps_per_eval=80",
-                        "rl2_trials=32", "rl2_epochs=5", "rl2_minibatch=8", "gamma=0.99",
-                        "lr=0.003", "num_iterations=60"})
+  for (const char* o : {"agent=rl2", "episodes_per_trial=2",
+                        "rl2_trials=32", "rl2_epochs=5", "rl2_minibatch=8", "num_iterations=60"})
     apply_override(c, o);
   c.rl2_reward_input = reward_input;
   c.run_dir = (fs::temp_directory_path() /
@@ -112,8 +113,8 @@ TEST(OnPolicy, Rl2LearnsTheTwoStagePointRobotFromItsRewardInput) {
   const double with = final_return(true), without = final_return(false);
   std::printf("two-stage point robot, seed 1: RL2 %.3f, RL2 with the reward input zeroed %.3f\n",
               with, without);
-  EXPECT_GT(with, -28.0);
-  EXPECT_GT(with, without + 4.0);
+  EXPECT_GT(with, -24.0);
+  EXPECT_GT(with, without + 6.0);
 }
 
 }  // namespace
