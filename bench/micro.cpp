@@ -5,6 +5,8 @@
 
 #include "agents/nn/layers.h"
 #include "baselines/context_agent.h"
+#include "baselines/rl2_agent.h"
+#include "tasks/batch_env.h"
 #include "tasks/registry.h"
 
 namespace ocean::bench {
@@ -33,6 +35,36 @@ void fill(nn::Mat& m, Rng& rng) {
   for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = float(rng.uniform(-1, 1));
 }
 
+// Seconds of one pass over `shapes` as bare products (operands of the recorded shapes, outputs
+// reused), the mean of `reps` passes after a warm-up; `flops` gets one pass's FLOPs.
+double bare_products_seconds(const std::vector<nn::GemmShape>& shapes, int reps, Rng& rng,
+                             double& flops) {
+  struct Product {
+    nn::Mat a, b, c;
+    nn::GemmShape s;
+  };
+  std::vector<Product> products;
+  flops = 0;
+  for (const nn::GemmShape& s : shapes) {
+    Product p;
+    p.s = s;
+    p.a.resize(s.trans_a ? s.k : s.m, s.trans_a ? s.m : s.k);
+    p.b.resize(s.trans_b ? s.n : s.k, s.trans_b ? s.k : s.n);
+    p.c.setZero(s.m, s.n);
+    fill(p.a, rng);
+    fill(p.b, rng);
+    flops += 2.0 * double(s.m) * double(s.n) * double(s.k);
+    products.push_back(std::move(p));
+  }
+  auto run_products = [&] {
+    for (Product& p : products) nn::gemm(p.c, p.a, p.s.trans_a, p.b, p.s.trans_b, p.s.accumulate);
+  };
+  run_products();
+  const auto t0 = Clock::now();
+  for (int i = 0; i < reps; ++i) run_products();
+  return seconds(t0) / reps;
+}
+
 }  // namespace
 
 UpdateBench bench_update(int threads, int updates) {
@@ -58,31 +90,8 @@ UpdateBench bench_update(int threads, int updates) {
   for (int i = 0; i < updates; ++i) agent.train(b, rng);
   const double update_s = seconds(t0) / updates;
 
-  // The same products, bare: operands of the recorded shapes, outputs reused.
-  struct Product {
-    nn::Mat a, b, c;
-    nn::GemmShape s;
-  };
-  std::vector<Product> products;
   double flops = 0;
-  for (const nn::GemmShape& s : shapes) {
-    Product p;
-    p.s = s;
-    p.a.resize(s.trans_a ? s.k : s.m, s.trans_a ? s.m : s.k);
-    p.b.resize(s.trans_b ? s.n : s.k, s.trans_b ? s.k : s.n);
-    p.c.setZero(s.m, s.n);
-    fill(p.a, rng);
-    fill(p.b, rng);
-    flops += 2.0 * double(s.m) * double(s.n) * double(s.k);
-    products.push_back(std::move(p));
-  }
-  auto run_products = [&] {
-    for (Product& p : products) nn::gemm(p.c, p.a, p.s.trans_a, p.b, p.s.trans_b, p.s.accumulate);
-  };
-  run_products();
-  const auto t1 = Clock::now();
-  for (int i = 0; i < updates; ++i) run_products();
-  const double raw_s = seconds(t1) / updates;
+  const double raw_s = bare_products_seconds(shapes, updates, rng, flops);
   nn::set_num_threads(1);
 
   UpdateBench r;
@@ -126,6 +135,96 @@ double bench_rollout(int steps) {
   const auto t0 = Clock::now();
   loop(steps);
   return steps / seconds(t0);
+}
+
+Rl2Bench bench_rl2(int threads, int iterations) {
+  nn::set_num_threads(threads);
+  std::unique_ptr<tasks::Family> family = tasks::make_family(
+      "cheetah-multi-vel",
+      nlohmann::json::parse(R"({"low": -1, "high": 3, "train_tasks": 10, "test_tasks": 5,
+                                "max_steps": 200, "jitter": 12})"));
+  const tasks::TaskSet set = family->sample_tasks(0);
+  Rl2Bench r;
+  r.trials = 10;
+  r.trial_steps = 3 * 200;
+  r.epochs = 10;
+  r.threads = threads;
+  const int N = r.trials, L = r.trial_steps;
+  std::vector<std::unique_ptr<tasks::Env>> envs;
+  for (int i = 0; i < N; ++i) envs.push_back(family->make_env(set.train[size_t(i)]));
+  tasks::BatchEnv batch(std::move(envs), threads);
+  const int O = batch.obs_dim(), A = batch.act_dim();
+  Rng rng(3);
+  Rl2Config c;
+  c.obs_dim = O;
+  c.act_dim = A;
+  c.epochs = r.epochs;
+  Rl2Agent agent(c, rng);
+
+  TrialBatch trials;
+  trials.resize(N, L, O, A);
+  std::vector<float> actions(size_t(N * A)), stored(size_t(N * A * 997));
+  for (float& a : stored) a = float(rng.uniform(-1, 1));
+  std::vector<uint8_t> end(static_cast<size_t>(N));
+  // `iterations` x N trials of L steps, every episode 200 steps; with `policy` RL2 acts (and the
+  // last iteration's trials are kept for the update), else stored random actions.
+  auto run = [&](bool policy) {
+    for (int it = 0; it < iterations; ++it) {
+      batch.reset(uint64_t(it) * 1000);
+      if (policy) agent.begin_trials(N);
+      for (int t = 0; t < L; ++t) {
+        const float* a = stored.data() + size_t(t % 997) * size_t(N * A);
+        if (policy) {
+          agent.act_trials(batch.obs(), false, rng, actions.data());
+          for (int i = 0; i < N; ++i) {
+            trials.obs.row(i * L + t) = Eigen::Map<const Eigen::RowVectorXf>(batch.obs() + i * O, O);
+            trials.act.row(i * L + t) = Eigen::Map<const Eigen::RowVectorXf>(&actions[size_t(i * A)], A);
+          }
+          a = actions.data();
+        }
+        batch.step(a);
+        for (int i = 0; i < N; ++i) {
+          const size_t row = size_t(i * L + t);
+          end[size_t(i)] = batch.terminated()[i] || batch.truncated()[i] || (t + 1) % 200 == 0;
+          if (policy) {
+            trials.reward[row] = batch.rewards()[i];
+            trials.episode_end[row] = end[size_t(i)];
+            trials.episode_step[row] = t % 200;
+          }
+        }
+        if (policy) agent.observe_trials(batch.rewards(), end.data());
+        for (int i = 0; i < N; ++i)
+          if (end[size_t(i)]) batch.reset_env(i, uint64_t(it) * 1000 + uint64_t(t) + uint64_t(i));
+      }
+    }
+  };
+  run(false);  // warm-up
+  auto t0 = Clock::now();
+  run(false);
+  r.env_steps_per_second = double(iterations) * N * L / seconds(t0);
+  t0 = Clock::now();
+  run(true);
+  r.rl2_steps_per_second = double(iterations) * N * L / seconds(t0);
+  r.rollout_fraction = r.rl2_steps_per_second / r.env_steps_per_second;
+
+  for (int i = 0; i < N; ++i) trials.steps[size_t(i)] = L;
+  std::vector<nn::GemmShape> shapes;
+  nn::record_gemm_shapes(&shapes);
+  Rl2Agent scratch(c, rng);  // updates on a copy's weights leave `agent` as collected
+  scratch.train_trials(trials, rng);  // warm-up, and the products one update makes
+  nn::record_gemm_shapes(nullptr);
+  const int reps = 3;
+  t0 = Clock::now();
+  for (int k = 0; k < reps; ++k) scratch.train_trials(trials, rng);
+  const double update_s = seconds(t0) / reps;
+  double flops = 0;
+  const double raw_s = bare_products_seconds(shapes, reps, rng, flops);
+  nn::set_num_threads(1);
+  const double per_1k = 1000.0 / (double(N) * L);
+  r.update_ms_per_1k = update_s * 1e3 * per_1k;
+  r.raw_ms_per_1k = raw_s * 1e3 * per_1k;
+  r.update_fraction = raw_s / update_s;
+  return r;
 }
 
 }  // namespace ocean::bench

@@ -169,9 +169,10 @@ int eval_command(std::span<char*> args) {
                  [&] { return report(*ocean::bench::Trainer::open(args[0]), trajectories); });
 }
 
-// ocean bench update [--threads N] [--updates K] | ocean bench rollout [--steps N]
+// ocean bench update [--threads N] [--updates K] | ocean bench rollout [--steps N] |
+// ocean bench rl2 [--threads N] [--iterations K]
 int bench_command(std::span<char*> args) {
-  int threads = 1, updates = 10, steps = 20000;
+  int threads = 1, updates = 10, steps = 20000, iterations = 2;
   for (size_t i = 1; i + 1 < args.size(); i += 2) {
     const std::string_view flag = args[i];
     const int value = std::atoi(args[i + 1]);
@@ -181,15 +182,18 @@ int bench_command(std::span<char*> args) {
       updates = value;
     else if (flag == "--steps")
       steps = value;
+    else if (flag == "--iterations")
+      iterations = value;
     else {
       std::fprintf(stderr, "ocean bench: unknown flag '%s'\n", args[i]);
       return kUsageError;
     }
   }
-  if (args.empty() || (args.size() % 2) == 0 || threads < 1 || updates < 1 || steps < 1) {
+  if (args.empty() || (args.size() % 2) == 0 || threads < 1 || updates < 1 || steps < 1 ||
+      iterations < 1) {
     std::fprintf(stderr,
                  "usage: ocean bench update [--threads N] [--updates K] | ocean bench "
-                 "rollout [--steps N]\n");
+                 "rollout [--steps N] | ocean bench rl2 [--threads N] [--iterations K]\n");
     return kUsageError;
   }
   const std::string_view what = args[0];
@@ -218,7 +222,31 @@ int bench_command(std::span<char*> args) {
     std::printf("%s\n", nlohmann::json({{"rollout_steps_per_second", sps}}).dump().c_str());
     return kOk;
   }
-  std::fprintf(stderr, "ocean bench: unknown benchmark '%s' (update, rollout)\n", args[0]);
+  if (what == "rl2") {
+    const ocean::bench::Rl2Bench r = ocean::bench::bench_rl2(threads, iterations);
+    std::printf(
+        "RL2 (rl2.json: GRU 64, %d trials of %d steps, %d epochs) on cheetah-multi-vel, %d "
+        "thread%s:\n",
+        r.trials, r.trial_steps, r.epochs, r.threads, r.threads == 1 ? "" : "s");
+    std::printf(
+        "  rollout: %.0f env steps/s with the RL2 policy vs %.0f for the env alone: %.2f of "
+        "env alone (floor 0.8)\n",
+        r.rl2_steps_per_second, r.env_steps_per_second, r.rollout_fraction);
+    std::printf(
+        "  PPO update: %.2f ms per 1,000 collected steps (all epochs) vs %.2f ms for its bare "
+        "products: %.2f of the limit\n",
+        r.update_ms_per_1k, r.raw_ms_per_1k, r.update_fraction);
+    nlohmann::json j = {{"env_steps_per_second", r.env_steps_per_second},
+                        {"rl2_steps_per_second", r.rl2_steps_per_second},
+                        {"rollout_fraction", r.rollout_fraction},
+                        {"update_ms_per_1k_steps", r.update_ms_per_1k},
+                        {"raw_ms_per_1k_steps", r.raw_ms_per_1k},
+                        {"update_fraction_of_raw", r.update_fraction},
+                        {"threads", threads}};
+    std::printf("%s\n", j.dump().c_str());
+    return kOk;
+  }
+  std::fprintf(stderr, "ocean bench: unknown benchmark '%s' (update, rollout, rl2)\n", args[0]);
   return kUsageError;
 }
 
@@ -237,7 +265,8 @@ const Command kCommands[] = {
     {"resume", "RUN_DIR", "continue a run from its last checkpoint", resume_command},
     {"eval", "CHECKPOINT [--trajectories FILE.csv]",
      "evaluate a checkpoint on its test tasks (optionally writing every step)", eval_command},
-    {"bench", "update|rollout [--threads N]", "time a PEARL-sized update or the rollout loop",
+    {"bench", "update|rollout|rl2 [--threads N]",
+     "time a PEARL-sized update, the rollout loop, or RL2's rollout and PPO update",
      bench_command},
     {"describe", "ROBOT", "print a robot's model description as JSON", describe_command},
 };
