@@ -15,15 +15,15 @@ namespace ocean {
 /// episode after episode with no gap (the order the agent lived them); rows after a trial's
 /// steps are padding that no loss reads (an episode that ended early leaves padding at the end).
 struct TrialBatch {
-  int trials = 0;                     // N
-  int length = 0;                     // L: row slots per trial (episodes_per_trial x max path)
-  nn::Mat obs;                        // (N * L, obs_dim) the observation acted on
-  nn::Mat act;                        // (N * L, act_dim) the action as sampled (before clipping)
-  std::vector<float> reward;          // (N * L) the task's reward of the step
-  std::vector<uint8_t> episode_end;   // (N * L) 1 on the last step of an episode
-  std::vector<int> episode_step;      // (N * L) the step's index within its episode
-  std::vector<int> steps;             // (N) real steps of each trial
-  std::vector<int> task;              // (N) the train task each trial ran on
+  int trials = 0;                    // N
+  int length = 0;                    // L: row slots per trial (episodes_per_trial x max path)
+  nn::Mat obs;                       // (N * L, obs_dim) the observation acted on
+  nn::Mat act;                       // (N * L, act_dim) the action as sampled (before clipping)
+  std::vector<float> reward;         // (N * L) the task's reward of the step
+  std::vector<uint8_t> episode_end;  // (N * L) 1 on the last step of an episode
+  std::vector<int> episode_step;     // (N * L) the step's index within its episode
+  std::vector<int> steps;            // (N) real steps of each trial
+  std::vector<int> task;             // (N) the train task each trial ran on
 
   void resize(int n, int length, int obs_dim, int act_dim) {
     trials = n;

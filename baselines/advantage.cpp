@@ -35,8 +35,8 @@ void LinearFeatureBaseline::features(const float* x, int in, int t, double* f) {
   f[2 * in + 3] = 1.0;
 }
 
-void LinearFeatureBaseline::fit(const nn::Mat& x, std::span<const int> t,
-                                std::span<const float> y, std::span<const int> rows) {
+void LinearFeatureBaseline::fit(const nn::Mat& x, std::span<const int> t, std::span<const float> y,
+                                std::span<const int> rows) {
   const int in = int(x.cols()), F = 2 * in + 4;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(F, F);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(F);

@@ -99,14 +99,14 @@ Var rl2_log_std(nn::Tape<T>& tape, Rl2Net<T>& net) {
 template <class T>
 Var rl2_log_prob(nn::Tape<T>& tape, Var mean, Var act, Var log_std) {
   const double A = double(tape.value(mean).cols());
-  Var z = tape.mul(tape.sub(act, mean), tape.exp(tape.neg(log_std)));        // (R, A)
+  Var z = tape.mul(tape.sub(act, mean), tape.exp(tape.neg(log_std)));  // (R, A)
   Var q = tape.affine(tape.sum(tape.square(z), Axis::kCols), T(-0.5), T(-0.5 * A * kLog2Pi));
   return tape.sub(q, tape.sum(log_std));  // (R, 1)
 }
 
 template <class T>
-Var rl2_ppo_loss(nn::Tape<T>& tape, Rl2Net<T>& net, const Rl2Config& config,
-                 const PpoInputs<T>& in, TrainStats* stats) {
+Var rl2_ppo_loss(nn::Tape<T>& tape, Rl2Net<T>& net, const Rl2Config& config, const PpoInputs<T>& in,
+                 TrainStats* stats) {
   const double count = std::max<double>(1.0, double(in.mask.sum()));
   const double A = double(in.act.cols());
   Var x = tape.input(in.x), mask = tape.input(in.mask), adv = tape.input(in.adv);
@@ -148,11 +148,11 @@ Var rl2_ppo_loss(nn::Tape<T>& tape, Rl2Net<T>& net, const Rl2Config& config,
   return loss;
 }
 
-#define OCEAN_RL2_INSTANTIATE(T)                                                             \
-  template struct Rl2Net<T>;                                                                 \
-  template Var rl2_sequence<T>(nn::Tape<T>&, Rl2Net<T>&, bool, Var, int, int, int);          \
-  template Var rl2_log_std<T>(nn::Tape<T>&, Rl2Net<T>&);                                     \
-  template Var rl2_log_prob<T>(nn::Tape<T>&, Var, Var, Var);                                 \
+#define OCEAN_RL2_INSTANTIATE(T)                                                                \
+  template struct Rl2Net<T>;                                                                    \
+  template Var rl2_sequence<T>(nn::Tape<T>&, Rl2Net<T>&, bool, Var, int, int, int);             \
+  template Var rl2_log_std<T>(nn::Tape<T>&, Rl2Net<T>&);                                        \
+  template Var rl2_log_prob<T>(nn::Tape<T>&, Var, Var, Var);                                    \
   template Var rl2_ppo_loss<T>(nn::Tape<T>&, Rl2Net<T>&, const Rl2Config&, const PpoInputs<T>&, \
                                TrainStats*);
 OCEAN_RL2_INSTANTIATE(float)
@@ -264,15 +264,16 @@ void Rl2Agent::prepare(const TrialBatch& b) {
       std::sort(tasks.begin(), tasks.end());
       tasks.erase(std::unique(tasks.begin(), tasks.end()), tasks.end());
       for (int n = 0; n < N; ++n)
-        key[size_t(n)] = int(std::lower_bound(tasks.begin(), tasks.end(), b.task[size_t(n)]) -
-                             tasks.begin());
+        key[size_t(n)] =
+            int(std::lower_bound(tasks.begin(), tasks.end(), b.task[size_t(n)]) - tasks.begin());
       k = int(tasks.size());
     } else {
       k = 1;
     }
     groups.resize(size_t(k));
     for (int n = 0; n < N; ++n)
-      for (int t = 0; t < b.steps[size_t(n)]; ++t) groups[size_t(key[size_t(n)])].push_back(n * L + t);
+      for (int t = 0; t < b.steps[size_t(n)]; ++t)
+        groups[size_t(key[size_t(n)])].push_back(n * L + t);
   };
   if (config_.baseline == Rl2Baseline::kLinear) {  // fit on the returns, then predict in-sample
     for (int n = 0; n < N; ++n)

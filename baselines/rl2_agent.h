@@ -29,17 +29,17 @@ enum class Rl2Baseline { kLinear, kRecurrent };
 struct Rl2Config {
   int obs_dim = 0, act_dim = 0;
   Rl2Cell cell = Rl2Cell::kGru;
-  int hidden = 64;            // width of the recurrent cell
-  bool reward_input = true;   // false: the previous-reward input is always 0 (an ablation)
-  double init_std = 1.0;      // initial action std (state-independent, learned)
-  double lr = 1e-3;           // Adam learning rate
-  double gamma = 0.99;        // discount
-  double gae_lambda = 0.95;   // GAE lambda
-  double clip = 0.2;          // PPO clip range epsilon
-  double entropy = 0.0;       // weight of the policy's entropy, subtracted from the loss
-  int epochs = 10;            // passes over the iteration's trials
-  int minibatch = 32;         // trials per Adam step (0: all trials, one step per epoch)
-  int bptt = 0;               // truncated backpropagation every this many steps (0: full)
+  int hidden = 64;           // width of the recurrent cell
+  bool reward_input = true;  // false: the previous-reward input is always 0 (an ablation)
+  double init_std = 1.0;     // initial action std (state-independent, learned)
+  double lr = 1e-3;          // Adam learning rate
+  double gamma = 0.99;       // discount
+  double gae_lambda = 0.95;  // GAE lambda
+  double clip = 0.2;         // PPO clip range epsilon
+  double entropy = 0.0;      // weight of the policy's entropy, subtracted from the loss
+  int epochs = 10;           // passes over the iteration's trials
+  int minibatch = 32;        // trials per Adam step (0: all trials, one step per epoch)
+  int bptt = 0;              // truncated backpropagation every this many steps (0: full)
   Rl2Credit credit = Rl2Credit::kTrial;
   Rl2Baseline baseline = Rl2Baseline::kLinear;
   bool fit_per_task = false;          // linear baseline: one fit per task (ProMP), else per batch
@@ -147,9 +147,9 @@ class Rl2Agent : public OnPolicyAgent {
 
   // The prepared batch (prepare()).
   const TrialBatch* batch_ = nullptr;
-  nn::Mat xin_;                                        // (N * L, in) policy inputs
+  nn::Mat xin_;                                      // (N * L, in) policy inputs
   std::vector<float> old_logp_, value_, adv_, ret_;  // (N * L)
-  std::vector<int> t_feature_;                         // (N * L) the baseline's step index
+  std::vector<int> t_feature_;                       // (N * L) the baseline's step index
   PpoInputs<float> mb_;
 };
 

@@ -77,8 +77,9 @@ TEST(Rl2Loss, GradientMatchesFiniteDifferences) {
       }
       EXPECT_GT(stats["clip_fraction"], 0.1);  // some ratios are clipped, some are not
       EXPECT_LT(stats["clip_fraction"], 0.9);
-      const double err = nn::gradient_error(
-          net.params(), [&](nn::Tape<double>& tape) { return rl2_ppo_loss(tape, net, config, in); });
+      const double err = nn::gradient_error(net.params(), [&](nn::Tape<double>& tape) {
+        return rl2_ppo_loss(tape, net, config, in);
+      });
       EXPECT_LT(err, 1e-6) << "cell " << int(cell) << " baseline " << int(baseline);
     }
   }

@@ -192,8 +192,7 @@ void validate(const Config& c) {
           "unknown agent '" + c.agent +
               "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global, rl2)");
   auto one_of = [&](const std::string& v, const char* key, const char* a, const char* b) {
-    require(v == a || v == b, key,
-            "unknown value '" + v + "' (expected " + a + ", " + b + ")");
+    require(v == a || v == b, key, "unknown value '" + v + "' (expected " + a + ", " + b + ")");
   };
   one_of(c.rl2_cell, "rl2_cell", "gru", "lstm");
   one_of(c.rl2_credit, "rl2_credit", "trial", "episode");

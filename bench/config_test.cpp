@@ -81,5 +81,29 @@ TEST(Config, LoadsFilesWithExtends) {
   EXPECT_NE(help().find("kl_lambda"), std::string::npos);
 }
 
+// The RL2 presets load and validate (rl2-promp.json extends rl2.json); RL2's enumerations name
+// the key and the value.
+TEST(Config, Rl2PresetsAndKeys) {
+  const Config garage = load_config(OCEAN_PRESETS_DIR "/rl2.json");
+  const Config promp = load_config(OCEAN_PRESETS_DIR "/rl2-promp.json");
+  validate(garage);
+  validate(promp);
+  EXPECT_EQ(garage.agent, "rl2");
+  EXPECT_EQ(garage.rl2_cell, "gru");
+  EXPECT_EQ(garage.rl2_credit, "trial");
+  EXPECT_EQ(promp.agent, "rl2");
+  EXPECT_EQ(promp.rl2_cell, "lstm");
+  EXPECT_EQ(promp.rl2_credit, "episode");
+  EXPECT_EQ(promp.rl2_bptt, 32);
+  EXPECT_EQ(promp.rl2_trials, 100);
+  Config c = garage;
+  c.rl2_credit = "step";
+  EXPECT_NE(error_of([&] { validate(c); }).find("'rl2_credit': unknown value 'step'"),
+            std::string::npos);
+  c = garage;
+  c.gae_lambda = 1.5;
+  EXPECT_NE(error_of([&] { validate(c); }).find("'gae_lambda'"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ocean::bench

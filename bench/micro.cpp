@@ -177,8 +177,10 @@ Rl2Bench bench_rl2(int threads, int iterations) {
         if (policy) {
           agent.act_trials(batch.obs(), false, rng, actions.data());
           for (int i = 0; i < N; ++i) {
-            trials.obs.row(i * L + t) = Eigen::Map<const Eigen::RowVectorXf>(batch.obs() + i * O, O);
-            trials.act.row(i * L + t) = Eigen::Map<const Eigen::RowVectorXf>(&actions[size_t(i * A)], A);
+            trials.obs.row(i * L + t) =
+                Eigen::Map<const Eigen::RowVectorXf>(batch.obs() + i * O, O);
+            trials.act.row(i * L + t) =
+                Eigen::Map<const Eigen::RowVectorXf>(&actions[size_t(i * A)], A);
           }
           a = actions.data();
         }
@@ -210,7 +212,7 @@ Rl2Bench bench_rl2(int threads, int iterations) {
   for (int i = 0; i < N; ++i) trials.steps[size_t(i)] = L;
   std::vector<nn::GemmShape> shapes;
   nn::record_gemm_shapes(&shapes);
-  Rl2Agent scratch(c, rng);  // updates on a copy's weights leave `agent` as collected
+  Rl2Agent scratch(c, rng);           // updates on a copy's weights leave `agent` as collected
   scratch.train_trials(trials, rng);  // warm-up, and the products one update makes
   nn::record_gemm_shapes(nullptr);
   const int reps = 3;

@@ -9,9 +9,9 @@
 #include <string>
 #include <string_view>
 
+#include "agents/nn/serialize.h"
 #include "bench/config.h"
 #include "bench/micro.h"
-#include "agents/nn/serialize.h"
 #include "bench/trainer.h"
 #include "sim/half_cheetah.h"
 #include "sim/humanoid.h"
@@ -266,8 +266,7 @@ const Command kCommands[] = {
     {"eval", "CHECKPOINT [--trajectories FILE.csv]",
      "evaluate a checkpoint on its test tasks (optionally writing every step)", eval_command},
     {"bench", "update|rollout|rl2 [--threads N]",
-     "time a PEARL-sized update, the rollout loop, or RL2's rollout and PPO update",
-     bench_command},
+     "time a PEARL-sized update, the rollout loop, or RL2's rollout and PPO update", bench_command},
     {"describe", "ROBOT", "print a robot's model description as JSON", describe_command},
 };
 

@@ -96,10 +96,9 @@ void Trainer::on_policy_iteration(Row& metrics, Row& timing) {
                              e.what() + "; the run stopped, its last checkpoint is intact");
   }
   const double train_s = std::chrono::duration<double>(Clock::now() - t1).count();
-  const int per_epoch =
-      config_.rl2_minibatch > 0
-          ? (trials_.trials + config_.rl2_minibatch - 1) / config_.rl2_minibatch
-          : 1;
+  const int per_epoch = config_.rl2_minibatch > 0
+                            ? (trials_.trials + config_.rl2_minibatch - 1) / config_.rl2_minibatch
+                            : 1;
   const int updates = config_.rl2_epochs * per_epoch;
   train_steps_ += updates;
   for (const auto& [k, v] : stats) metrics[k] = v;

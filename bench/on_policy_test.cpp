@@ -94,13 +94,13 @@ TEST(OnPolicy, EpisodesThatEndEarlyAreMasked) {
 // -38.73.
 double final_return(bool reward_input) {
   Config c = load_config(OCEAN_PRESETS_DIR "/two-stage-point-robot.json");
-  for (const char* o : {"agent=rl2", "episodes_per_trial=2",
-                        "rl2_trials=32", "rl2_epochs=5", "rl2_minibatch=8", "num_iterations=60"})
+  for (const char* o : {"agent=rl2", "episodes_per_trial=2", "rl2_trials=32", "rl2_epochs=5",
+                        "rl2_minibatch=8", "num_iterations=60"})
     apply_override(c, o);
   c.rl2_reward_input = reward_input;
-  c.run_dir = (fs::temp_directory_path() /
-               ("ocean_rl2_learning_" + std::to_string(int(reward_input))))
-                  .string();
+  c.run_dir =
+      (fs::temp_directory_path() / ("ocean_rl2_learning_" + std::to_string(int(reward_input))))
+          .string();
   fs::remove_all(c.run_dir);
   validate(c);
   Trainer t(c);

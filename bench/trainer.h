@@ -101,10 +101,10 @@ class Trainer {
   MetaBatch batch_;
   std::vector<int> task_order_;  // sampling without replacement: a shuffled pass over tasks
   std::vector<float> obs_, next_obs_, act_;
-  OnPolicyAgent* on_policy_ = nullptr;          // agent_, when it learns on-policy
+  OnPolicyAgent* on_policy_ = nullptr;           // agent_, when it learns on-policy
   std::unique_ptr<tasks::BatchEnv> trial_envs_;  // one env per trial of an iteration
   TrialBatch trials_;
-  std::vector<float> trial_act_;                // (trials, act_dim)
+  std::vector<float> trial_act_;  // (trials, act_dim)
 };
 
 }  // namespace ocean::bench
