@@ -1,8 +1,10 @@
 #pragma once
 // The meta-training loop (PEARL Alg. 1 / OCEAN Alg. 1), trajectory collection (Alg. 2) and
-// PEARL's evaluation protocol, for any MetaAgent. A run lives in one folder: config.json,
-// tasks.json, metrics.csv / metrics.jsonl (deterministic for a seed), timing.csv (wall clock),
-// checkpoint.bin (written atomically every checkpoint_every iterations and at the end).
+// PEARL's evaluation protocol, for any MetaAgent; an OnPolicyAgent (RL2) instead collects
+// trials side by side and takes one update per iteration (bench/on_policy.cpp), sharing the
+// rest (task sets, evaluation, metrics, checkpoints, resume). A run lives in one folder:
+// config.json, tasks.json, metrics.csv / metrics.jsonl (deterministic for a seed), timing.csv (wall
+// clock), checkpoint.bin (written atomically every checkpoint_every iterations and at the end).
 
 #include <iosfwd>
 #include <memory>
