@@ -204,11 +204,9 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
   }
   StepLog log{trajectories};
   for (const tasks::Task& task : tasks) {
-    if (!env)
-      env = family_->make_env(task);
-    else
-      env->set_task(task);
+    if (!env) env = family_->make_env(task);
     for (int run = 0; run < config_.num_evals; ++run) {
+      env->set_task(task);  // each run starts the task's schedule afresh (OCEAN's reset_task)
       std::vector<double> returns;
       agent_->reset_belief();
       for (int n = 0; n < config_.num_steps_per_eval;) {
@@ -258,9 +256,14 @@ void Trainer::run(std::ostream& progress, int stop_after) {
     Row metrics, timing;
     const auto t0 = Clock::now();
     const long steps_before = env_steps_;
+    // A visit to a task restarts its schedule (OCEAN's reset_task); it matters only when the
+    // schedule does not restart with every episode (schedule_restarts_each_episode false).
+    auto visit = [&](int task) { train_envs_[task]->set_task(task_set_.train[size_t(task)]); };
     if (iteration_ == 0)  // PEARL: every train task collects from the prior first
-      for (int task = 0; task < num_train; ++task)
+      for (int task = 0; task < num_train; ++task) {
+        visit(task);
         collect(task, config_.num_initial_steps, false, true);
+      }
     for (int i = 0; i < config_.num_tasks_sample; ++i) {
       int task;
       if (config_.sample_tasks_with_replacement) {
@@ -274,6 +277,7 @@ void Trainer::run(std::ostream& progress, int stop_after) {
         task = task_order_.back();
         task_order_.pop_back();
       }
+      visit(task);
       enc_[task].clear();
       if (config_.num_steps_prior > 0) collect(task, config_.num_steps_prior, false, true);
       if (config_.num_steps_posterior > 0) collect(task, config_.num_steps_posterior, true, true);

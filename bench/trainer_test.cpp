@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <tuple>
 #include <sstream>
+#include <tuple>
+
+#include "tasks/registry.h"
 
 namespace ocean::bench {
 namespace {
@@ -187,6 +189,74 @@ TEST(Trainer, NonFiniteLossStopsTheRunAndKeepsTheCheckpoint) {
     EXPECT_NE(what.find("qf_loss"), std::string::npos) << what;
   }
   EXPECT_EQ(slurp(ckpt), before);
+}
+
+// A two-stage toy family for the schedule test: 1-D, goal switch at max_steps / 2; each reset
+// records the stage its episode starts in.
+int g_starts[2] = {0, 0};  // episodes started in stage 0 / in a later stage
+
+class ProbeEnv final : public tasks::Env {
+ public:
+  ProbeEnv(tasks::Task task, const tasks::CommonParams& common)
+      : Env({1, 1, common.max_steps}, 1, std::move(task), common.schedule_restarts_each_episode) {}
+
+ private:
+  void reset_physics(Rng&, float* obs) override {
+    ++g_starts[info().stage == 0 ? 0 : 1];
+    obs[0] = 0;
+  }
+  tasks::Transition advance(const double* action, std::span<const double> goal,
+                            float* obs) override {
+    obs[0] = float(action[0]);
+    return {-std::abs(action[0] - goal[0]), false};
+  }
+};
+
+class ProbeFamily final : public tasks::Family {
+ public:
+  ProbeFamily(const tasks::ParamReader& reader, const tasks::CommonParams& common)
+      : Family("stage-probe", reader, common, {1, 1, common.max_steps}, 1) {}
+  tasks::TaskSet sample_tasks(uint64_t) const override {
+    tasks::TaskSet set;
+    for (int i = 0; i < common().train_tasks + common().test_tasks; ++i)
+      (i < common().train_tasks ? set.train : set.test)
+          .push_back(make_task({{0.5}, {-0.5}}, {common().max_steps / 2}));
+    return set;
+  }
+
+ private:
+  std::unique_ptr<tasks::Env> create_env(const tasks::Task& task) const override {
+    return std::make_unique<ProbeEnv>(task, common());
+  }
+};
+
+// OCEAN's code (schedule_restarts_each_episode false) restarts a task's schedule at each
+// collection visit and each evaluation run (rl_algorithm.py: reset_task), not at each episode.
+TEST(Trainer, ScheduleRestartsAtEachVisitInOceansMode) {
+  tasks::register_family(
+      {"stage-probe", "two stages, for the trainer test",
+       [](const nlohmann::json& params) -> std::unique_ptr<tasks::Family> {
+         tasks::ParamReader reader("stage-probe", params);
+         const tasks::CommonParams common = tasks::read_common(reader, {2, 1, 10, true});
+         return std::make_unique<ProbeFamily>(reader, common);
+       }});
+  Config c = tiny("schedule");
+  c.task = "stage-probe";
+  c.task_params = {{"schedule_restarts_each_episode", false}};
+  c.max_path_length = 10;
+  c.num_iterations = 2;
+  c.num_initial_steps = 10;             // one episode per train task
+  c.num_tasks_sample = 2;               // two visits per iteration ...
+  c.num_steps_prior = 10;               // ... each: one episode from the schedule's start,
+  c.num_extra_rl_steps_posterior = 10;  // then one in the second stage
+  c.num_evals = 2;  // two evaluation runs of one episode each, both from the start
+  c.num_steps_per_eval = 10;
+  c.num_eval_train_tasks = 0;
+  std::ostringstream log;
+  Trainer(c).run(log);
+  // Starts in stage 0: 2 initial + 2 iterations x (2 visits + 2 eval runs); later: 2 x 2 extra.
+  EXPECT_EQ(g_starts[0], 10);
+  EXPECT_EQ(g_starts[1], 4);
 }
 
 TEST(Trainer, BadConfigIsRejectedByName) {
