@@ -49,10 +49,13 @@ void ContextAgent::infer_posterior_from_online_context() {
 
 void ContextAgent::start_trajectory(Rng& rng) {
   global_.sample(rng, z_);
+  step_ = 0;
 }
 
 void ContextAgent::act(const float* obs, bool deterministic, Rng& rng, float* action) {
-  if (config_.z_sampling == ZSampling::kPerStep) global_.sample(rng, z_);
+  const int k = config_.z_resample_every;
+  if (k > 0 && step_ > 0 && step_ % k == 0) global_.sample(rng, z_);
+  ++step_;
   const int O = config_.obs_dim;
   for (int j = 0; j < O; ++j) obs_z_(0, j) = obs[j];
   obs_z_.rightCols(z_.cols()) = z_;
@@ -73,21 +76,11 @@ TrainStats ContextAgent::train(const MetaBatch& batch, Rng& rng) {
   t.clear();
   // Global posterior per task: encoder on every context row, product of experts per task; KL
   // term: sum over tasks of KL(q(z|c) || p(z)) (PEARL; paper eq. 7's global KL).
-  const GlobalEncoder::Posteriors g = global_.posteriors(t, batch.context, T, n);
-  const Posterior& q = g.q;
+  const GlobalEncoder::Posteriors g = global_.posteriors(t, batch.context, T, n, config_.global_kl);
   const Var kl = g.kl;
-  Var z_rl;  // (T B, latent): the task's z for each of its RL rows
-  if (config_.z_sampling == ZSampling::kPerTrajectory) {
-    z_rl = t.repeat_rows(global_.space().sample(t, q, rng), B);
-  } else {  // Stochastic PEARL: a fresh z for every transition
-    Posterior rep = q;
-    for (BlockParams& b : rep.blocks) {
-      b.a = t.repeat_rows(b.a, B);
-      if (b.b.id >= 0) b.b = t.repeat_rows(b.b, B);
-    }
-    rep.rows = Eigen::Index(T) * B;
-    z_rl = global_.space().sample(t, rep, rng);
-  }
+  // (T B, latent): one z per task, tiled over its RL rows (PEARL; OCEAN's code does the same
+  // for --resample_in_traj, whose resampling is in rollouts only).
+  const Var z_rl = t.repeat_rows(global_.space().sample(t, g.q, rng), B);
   // Critic loss with z attached: the encoder learns from it and the KL (PEARL Alg. 1).
   const Var qf = sac_.critic_loss(t, batch.rl, z_rl, z_rl, rng, stats);
   const Var loss = t.add(qf, t.affine(kl, float(config_.kl_lambda)));

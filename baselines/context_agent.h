@@ -2,7 +2,8 @@
 // The context agent: a global context encoder (per-context MLP, product of experts over a
 // task's contexts, a reparameterised sample, its KL to the prior) joined to SAC. PEARL and
 // Stochastic PEARL are configurations of it (paper Table 1): a Gaussian global latent with the
-// plain product, z drawn once per trajectory (PEARL) or at every step (Stochastic PEARL).
+// plain product, z drawn once per trajectory (PEARL) or redrawn within it from the same belief
+// (Stochastic PEARL); training draws one z per task in both (PEARL Alg. 1).
 
 #include <vector>
 
@@ -15,15 +16,16 @@
 
 namespace ocean {
 
-/// When the global z is drawn from the current belief during rollouts.
-enum class ZSampling { kPerTrajectory, kPerStep };
-
 struct ContextAgentConfig {
   int obs_dim = 0, act_dim = 0;
-  bool use_next_obs_in_context = false;  // context rows [s, a, r, s'] instead of [s, a, r]
-  LatentSpace global;                    // the global latent space
-  Product product = Product::kPlain;     // PEARL: plain; OCEAN: weighted
-  ZSampling z_sampling = ZSampling::kPerTrajectory;
+  bool use_next_obs_in_context = false;       // context rows [s, a, r, s'] instead of [s, a, r]
+  LatentSpace global;                         // the global latent space
+  Product product = Product::kPlain;          // PEARL: plain; OCEAN: weighted
+  GlobalKl global_kl = GlobalKl::kAggregate;  // kEachContext: OCEAN's --unitkl
+  // Rollouts redraw z from the current belief every this many steps (after steps k-1, 2k-1,
+  // ...); 0: once per trajectory (PEARL); 1: before every step (Stochastic PEARL, paper Sec. 5);
+  // k = temporal_resolution: OCEAN's --resample_in_traj. Training always uses one z per task.
+  int z_resample_every = 0;
   int encoder_size = 200, encoder_depth = 3;  // context encoder MLP
   double kl_lambda = 0.1;                     // weight of the global KL (summed over tasks)
   SacConfig sac;                              // latent_dim is set from `global`
@@ -49,6 +51,7 @@ class ContextAgent : public MetaAgent {
   const nn::Mat& z() const { return z_; }
   /// The current belief's parameters.
   const PosteriorValue<float>& belief() const { return global_.belief(); }
+  GlobalEncoder& global_encoder() { return global_; }
   Sac& sac() { return sac_; }
 
  private:
@@ -58,6 +61,7 @@ class ContextAgent : public MetaAgent {
   Sac sac_;
   nn::Mat z_, obs_z_;
   std::vector<float> row_;  // one context row
+  int step_ = 0;            // steps into the current trajectory
   nn::Tape<float> tape_;
 };
 

@@ -29,6 +29,7 @@ std::unique_ptr<MetaAgent> make_ocean(const Config& c, int obs_dim, int act_dim,
   a.use_next_obs_in_context = c.use_next_obs_in_context;
   if (c.agent != "ocean-no-global") a.global = LatentSpace::from_json(c.latent, "latent");
   a.product = c.product == "weighted" ? Product::kWeighted : Product::kPlain;
+  a.global_kl = c.unit_kl ? GlobalKl::kEachContext : GlobalKl::kAggregate;
   a.encoder_size = c.encoder_size;
   a.encoder_depth = c.encoder_depth;
   a.local.kind = c.agent == "ocean-rnn" ? LocalEncoderKind::kLstm : LocalEncoderKind::kVrnn;
@@ -51,10 +52,11 @@ std::unique_ptr<MetaAgent> make_agent(const Config& c, int obs_dim, int act_dim,
   a.use_next_obs_in_context = c.use_next_obs_in_context;
   a.global = LatentSpace::from_json(c.latent, "latent");
   a.product = c.product == "weighted" ? Product::kWeighted : Product::kPlain;
+  a.global_kl = c.unit_kl ? GlobalKl::kEachContext : GlobalKl::kAggregate;
   if (c.agent == "pearl")
-    a.z_sampling = ZSampling::kPerTrajectory;
+    a.z_resample_every = 0;
   else if (c.agent == "stochastic-pearl")
-    a.z_sampling = ZSampling::kPerStep;
+    a.z_resample_every = c.stochastic_pearl_resample == "step" ? 1 : c.temporal_resolution;
   else
     throw std::invalid_argument("config key 'agent': unknown agent '" + c.agent + "'");
   a.encoder_size = c.encoder_size;

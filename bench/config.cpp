@@ -21,6 +21,7 @@ struct Field {
 // The single list of fields: serialisation, overrides and help are all derived from it.
 std::vector<Field> fields(Config& c) {
   return {
+      {"comment", &c.comment, "free text: where the values come from (ignored by training)"},
       {"task", &c.task, "registered task family (see `ocean tasks`)"},
       {"task_params", &c.task_params, "the family's parameters (JSON object)"},
       {"seed", &c.seed, "seeds task sets, networks, sampling"},
@@ -28,6 +29,11 @@ std::vector<Field> fields(Config& c) {
       {"critic", &c.critic, "v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)"},
       {"latent", &c.latent, "global latent space: list of {family, groups, dim}"},
       {"product", &c.product, "product of experts: plain (PEARL) | weighted (OCEAN)"},
+      {"unit_kl", &c.unit_kl,
+       "global KL on each context's own factor, summed, not on their product (OCEAN's --unitkl)"},
+      {"stochastic_pearl_resample", &c.stochastic_pearl_resample,
+       "stochastic-pearl: z redrawn every step (paper) | every temporal_resolution steps "
+       "(OCEAN's --resample_in_traj); training uses one z per task"},
       {"net_size", &c.net_size, "width of policy and critic hidden layers"},
       {"net_depth", &c.net_depth, "hidden layers of policy and critics"},
       {"encoder_size", &c.encoder_size, "width of the context encoder's hidden layers"},
@@ -57,7 +63,8 @@ std::vector<Field> fields(Config& c) {
       {"meta_batch", &c.meta_batch, "tasks per gradient step"},
       {"batch_size", &c.batch_size, "RL transitions per task per gradient step"},
       {"embedding_batch_size", &c.embedding_batch_size, "context transitions per task"},
-      {"max_path_length", &c.max_path_length, "trajectory cap (0: the task's episode length)"},
+      {"max_path_length", &c.max_path_length,
+       "trajectory cap; a value below the task's episode length is refused"},
       {"sample_tasks_with_replacement", &c.sample_tasks_with_replacement,
        "PEARL: true; OCEAN: false"},
       {"replay_buffer_size", &c.replay_buffer_size, "transitions kept per task"},
@@ -166,6 +173,12 @@ void validate(const Config& c) {
   auto require = [](bool ok, const char* key, const std::string& why) {
     if (!ok) throw std::invalid_argument(std::string("config key '") + key + "': " + why);
   };
+  auto positive = [&](int v, const char* key) {
+    require(v > 0, key, "must be positive, got " + std::to_string(v));
+  };
+  auto non_negative = [&](auto v, const char* key) {
+    require(v >= 0, key, "must be non-negative, got " + std::to_string(v));
+  };
   require(c.agent == "pearl" || c.agent == "stochastic-pearl" || c.agent == "ocean" ||
               c.agent == "ocean-rnn" || c.agent == "ocean-no-global",
           "agent",
@@ -173,8 +186,13 @@ void validate(const Config& c) {
               "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global)");
   require(c.tr_input == "every" || c.tr_input == "block", "tr_input",
           "unknown input mode '" + c.tr_input + "' (expected every, block)");
+  require(
+      c.stochastic_pearl_resample == "step" || c.stochastic_pearl_resample == "temporal_resolution",
+      "stochastic_pearl_resample",
+      "unknown mode '" + c.stochastic_pearl_resample + "' (expected step, temporal_resolution)");
+  non_negative(c.seed, "seed");
   require(c.temporal_resolution >= 1, "temporal_resolution", "must be at least 1");
-  require(c.local_hidden > 0, "local_hidden", "must be positive");
+  positive(c.local_hidden, "local_hidden");
   require(c.local_latent.is_array(), "local_latent", "must be a JSON list of blocks");
   require(c.critic == "v" || c.critic == "twin_q", "critic",
           "unknown critic '" + c.critic + "' (expected v, twin_q)");
@@ -182,29 +200,43 @@ void validate(const Config& c) {
           "unknown product '" + c.product + "' (expected plain, weighted)");
   require(c.task_params.is_object(), "task_params", "must be a JSON object");
   require(c.latent.is_array(), "latent", "must be a JSON list of blocks");
-  require(c.net_size > 0 && c.net_depth > 0, "net_size", "networks need positive sizes");
-  require(c.encoder_size > 0 && c.encoder_depth > 0, "encoder_size", "needs positive sizes");
+  positive(c.net_size, "net_size");
+  positive(c.net_depth, "net_depth");
+  positive(c.encoder_size, "encoder_size");
+  positive(c.encoder_depth, "encoder_depth");
   require(c.lr > 0, "lr", "must be positive");
   require(c.gamma >= 0 && c.gamma <= 1, "gamma", "must lie in [0, 1]");
   require(c.tau > 0 && c.tau <= 1, "tau", "must lie in (0, 1]");
-  require(c.kl_lambda >= 0, "kl_lambda", "must be non-negative");
-  require(c.max_grad_norm >= 0, "max_grad_norm", "must be non-negative");
-  require(c.num_iterations >= 0, "num_iterations", "must be non-negative");
-  require(c.num_initial_steps >= 0 && c.num_steps_prior >= 0 && c.num_steps_posterior >= 0 &&
-              c.num_extra_rl_steps_posterior >= 0,
-          "num_steps_prior", "step counts must be non-negative");
-  require(c.num_tasks_sample >= 0, "num_tasks_sample", "must be non-negative");
-  require(c.meta_batch > 0, "meta_batch", "must be positive");
-  require(c.batch_size > 0, "batch_size", "must be positive");
-  require(c.embedding_batch_size > 0, "embedding_batch_size", "must be positive");
-  require(c.max_path_length >= 0, "max_path_length", "must be non-negative");
-  require(c.replay_buffer_size > 0, "replay_buffer_size", "must be positive");
-  require(c.num_evals >= 0 && c.num_steps_per_eval >= 0, "num_evals", "must be non-negative");
-  require(c.num_exp_traj_eval >= 0, "num_exp_traj_eval", "must be non-negative");
-  require(c.num_eval_train_tasks >= 0, "num_eval_train_tasks", "must be non-negative");
-  require(c.eval_every > 0, "eval_every", "must be positive");
+  require(c.reward_scale > 0, "reward_scale", "must be positive");
+  non_negative(c.kl_lambda, "kl_lambda");
+  non_negative(c.policy_mean_reg, "policy_mean_reg");
+  non_negative(c.policy_std_reg, "policy_std_reg");
+  non_negative(c.max_grad_norm, "max_grad_norm");
+  non_negative(c.num_iterations, "num_iterations");
+  // Every train task's buffers must hold data before the first gradient step samples them.
+  positive(c.num_initial_steps, "num_initial_steps");
+  non_negative(c.num_tasks_sample, "num_tasks_sample");
+  non_negative(c.num_steps_prior, "num_steps_prior");
+  non_negative(c.num_steps_posterior, "num_steps_posterior");
+  non_negative(c.num_extra_rl_steps_posterior, "num_extra_rl_steps_posterior");
+  // A visit clears the task's encoder buffer; only these two phases refill it.
+  require(c.num_tasks_sample == 0 || c.num_steps_prior + c.num_steps_posterior > 0,
+          "num_steps_prior",
+          "and num_steps_posterior are both 0: each visited task's encoder buffer would be "
+          "cleared and left empty");
+  non_negative(c.num_train_steps_per_itr, "num_train_steps_per_itr");
+  positive(c.meta_batch, "meta_batch");
+  positive(c.batch_size, "batch_size");
+  positive(c.embedding_batch_size, "embedding_batch_size");
+  positive(c.max_path_length, "max_path_length");
+  positive(c.replay_buffer_size, "replay_buffer_size");
+  positive(c.num_evals, "num_evals");
+  positive(c.num_steps_per_eval, "num_steps_per_eval");
+  non_negative(c.num_exp_traj_eval, "num_exp_traj_eval");
+  non_negative(c.num_eval_train_tasks, "num_eval_train_tasks");
+  positive(c.eval_every, "eval_every");
   require(c.threads >= 1 && c.threads <= 64, "threads", "must lie in [1, 64]");
-  require(c.checkpoint_every >= 0, "checkpoint_every", "must be non-negative");
+  non_negative(c.checkpoint_every, "checkpoint_every");
   require(!c.run_dir.empty(), "run_dir", "must not be empty");
 }
 

@@ -11,6 +11,8 @@
 namespace ocean::bench {
 
 struct Config {
+  std::string comment;  // free text: where the values come from (ignored by training)
+
   // ---- task ----
   std::string task = "point-robot-dirichlet";  // registered task family (see `ocean tasks`)
   nlohmann::json task_params = nlohmann::json::object();  // the family's parameters
@@ -26,6 +28,10 @@ struct Config {
   int encoder_size = 200;                // width of the context encoder's hidden layers
   int encoder_depth = 3;                 // hidden layers of the context encoder
   bool use_next_obs_in_context = false;  // context rows [s, a, r, s'] instead of [s, a, r]
+  // Global KL on each context's own factor, summed, not on their product (OCEAN's --unitkl).
+  bool unit_kl = false;
+  // stochastic-pearl: z redrawn every step (paper) | temporal_resolution (OCEAN's code).
+  std::string stochastic_pearl_resample = "step";
   nlohmann::json local_latent =
       nlohmann::json::parse(R"([{"family":"categorical","groups":2,"dim":3}])");  // OCEAN
   int local_hidden = 300;          // OCEAN: hidden width H of the local encoder
@@ -53,7 +59,7 @@ struct Config {
   int meta_batch = 16;                     // tasks per gradient step
   int batch_size = 256;                    // RL transitions per task per gradient step
   int embedding_batch_size = 64;           // context transitions per task per gradient step
-  int max_path_length = 200;               // trajectory length cap (0: the task's episode length)
+  int max_path_length = 200;               // trajectory cap, at least the task's episode length
   bool sample_tasks_with_replacement = true;  // PEARL: with; OCEAN: without
   int replay_buffer_size = 1000000;           // transitions kept per task
 

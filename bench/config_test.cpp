@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 namespace ocean::bench {
 namespace {
@@ -64,6 +66,61 @@ TEST(Config, ErrorsNameTheKey) {
   neg.meta_batch = 0;
   EXPECT_NE(error_of([&] { validate(neg); }).find("'meta_batch'"), std::string::npos);
   EXPECT_EQ(error_of([&] { validate(Config{}); }), "");
+}
+
+// Every value that validate() refuses, one key at a time, each named in its error.
+TEST(Config, ZeroAndNegativeValuesAreRejectedByName) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"seed", "-1"},
+      {"net_size", "0"},
+      {"net_depth", "0"},
+      {"encoder_size", "0"},
+      {"encoder_depth", "0"},
+      {"local_hidden", "0"},
+      {"temporal_resolution", "0"},
+      {"lr", "0"},
+      {"tau", "0"},
+      {"reward_scale", "0"},
+      {"reward_scale", "-5"},
+      {"kl_lambda", "-1"},
+      {"policy_mean_reg", "-0.001"},
+      {"policy_std_reg", "-0.001"},
+      {"max_grad_norm", "-1"},
+      {"num_iterations", "-1"},
+      {"num_initial_steps", "0"},
+      {"num_tasks_sample", "-1"},
+      {"num_steps_prior", "-1"},
+      {"num_steps_posterior", "-1"},
+      {"num_extra_rl_steps_posterior", "-1"},
+      {"num_train_steps_per_itr", "-1"},
+      {"meta_batch", "0"},
+      {"batch_size", "0"},
+      {"embedding_batch_size", "0"},
+      {"max_path_length", "0"},
+      {"max_path_length", "-20"},
+      {"replay_buffer_size", "0"},
+      {"num_evals", "0"},
+      {"num_steps_per_eval", "0"},
+      {"num_exp_traj_eval", "-1"},
+      {"num_eval_train_tasks", "-1"},
+      {"eval_every", "0"},
+      {"threads", "0"},
+      {"checkpoint_every", "-1"},
+      {"stochastic_pearl_resample", "sometimes"},
+  };
+  for (const auto& [key, value] : bad) {
+    Config c;
+    apply_override(c, key + "=" + value);
+    const std::string err = error_of([&] { validate(c); });
+    EXPECT_NE(err.find("'" + key + "'"), std::string::npos) << key << "=" << value << ": " << err;
+  }
+  // No prior and no posterior steps: a visit empties the task's encoder buffer for good.
+  Config empty;
+  empty.num_steps_prior = 0;
+  empty.num_steps_posterior = 0;
+  EXPECT_NE(error_of([&] { validate(empty); }).find("encoder buffer"), std::string::npos);
+  empty.num_tasks_sample = 0;  // ... unless no task is visited
+  EXPECT_EQ(error_of([&] { validate(empty); }), "");
 }
 
 TEST(Config, LoadsFilesWithExtends) {

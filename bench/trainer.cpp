@@ -87,8 +87,18 @@ Trainer::Trainer(Config config, bool fresh)
   family_ = tasks::make_family(config_.task, config_.task_params);
   task_set_ = family_->sample_tasks(uint64_t(config_.seed));
   const tasks::EnvDims dims = family_->dims();
-  max_path_ = config_.max_path_length > 0 ? std::min(config_.max_path_length, dims.max_steps)
-                                          : dims.max_steps;
+  // A cap below the episode would cut every episode before its later goal switches.
+  if (config_.max_path_length < dims.max_steps)
+    throw std::invalid_argument(
+        "config key 'max_path_length': " + std::to_string(config_.max_path_length) +
+        " is shorter than the " + std::to_string(dims.max_steps) + "-step episodes of task " +
+        config_.task + " (set it to " + std::to_string(dims.max_steps) +
+        ", or shorten the episodes with task_params.max_steps)");
+  max_path_ = dims.max_steps;
+  if (config_.replay_buffer_size < max_path_)
+    throw std::invalid_argument(
+        "config key 'replay_buffer_size': " + std::to_string(config_.replay_buffer_size) +
+        " holds less than one " + std::to_string(max_path_) + "-step trajectory");
   for (const tasks::Task& t : task_set_.train) {
     train_envs_.push_back(family_->make_env(t));
     rl_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));

@@ -268,6 +268,19 @@ TEST(Trainer, BadConfigIsRejectedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("latent[0].family"), std::string::npos) << e.what();
   }
+  // A cap below the task's 500-step episodes would cut them before their later goal switches.
+  Config cut = tiny("cut");
+  cut.task = "cheetah-multi-vel";
+  cut.task_params = nlohmann::json::object();
+  try {
+    Trainer t(cut);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'max_path_length': 200 is shorter than the 500-step"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(cut.run_dir));  // refused before anything is written
   Config t2 = tiny("badtask");
   t2.task_params = {{"train_taks", 3}};
   EXPECT_THROW(Trainer{t2}, std::invalid_argument);

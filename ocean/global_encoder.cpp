@@ -54,11 +54,14 @@ void GlobalEncoder::observe(const float* row) {
 }
 
 GlobalEncoder::Posteriors GlobalEncoder::posteriors(nn::Tape<float>& t, const nn::Mat& context,
-                                                    int tasks, int contexts) {
+                                                    int tasks, int contexts, GlobalKl kl_on) {
   const nn::Var outputs = mlp_.forward(t, t.input(context));  // (T n, out)
   Posteriors p;
   p.q = space_.product(t, outputs, tasks, contexts, product_);
-  p.kl = t.sum(space_.kl_to_prior(t, p.q));  // sum over tasks of KL(q(z|c) || p(z))
+  if (kl_on == GlobalKl::kAggregate)
+    p.kl = t.sum(space_.kl_to_prior(t, p.q));  // sum over tasks of KL(q(z|c) || p(z))
+  else  // sum over tasks and contexts of KL(q(z|c_i) || p(z)) (OCEAN's --unitkl)
+    p.kl = t.sum(space_.kl_to_prior(t, space_.per_step(t, outputs)));
   return p;
 }
 

@@ -14,6 +14,11 @@
 
 namespace ocean {
 
+/// What the global KL regularises: the task posterior (PEARL, OCEAN's default) or every
+/// per-context factor of it (OCEAN's --unitkl, used in its humanoid runs), each pulled to the
+/// prior on its own.
+enum class GlobalKl { kAggregate, kEachContext };
+
 class GlobalEncoder {
  public:
   /// The encoder MLP {context_dim, size x depth, space outputs} is initialised from rng.
@@ -37,12 +42,14 @@ class GlobalEncoder {
   const PosteriorValue<float>& belief() const { return belief_; }
 
   /// Training: task posteriors from a meta-batch's context (T n, context_dim), task-major, and
-  /// the KL to the prior summed over tasks (PEARL).
+  /// the KL to the prior: summed over tasks (PEARL) or, with kEachContext, over the T n
+  /// per-context factors (OCEAN's --unitkl).
   struct Posteriors {
     Posterior q;
     nn::Var kl;  // (1, 1)
   };
-  Posteriors posteriors(nn::Tape<float>& tape, const nn::Mat& context, int tasks, int contexts);
+  Posteriors posteriors(nn::Tape<float>& tape, const nn::Mat& context, int tasks, int contexts,
+                        GlobalKl kl_on);
   void zero_grad() { adam_.zero_grad(); }
   /// Clips (max_grad_norm > 0) and applies the gradients.
   void step(double max_grad_norm);

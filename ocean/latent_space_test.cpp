@@ -269,6 +269,17 @@ TEST(LatentSpace, GradientsFromEncoderOutputs) {
                                                        space.per_step(t, t.param(p_out))));
                                }),
             1e-6);
+  // Per-context KL to the prior (OCEAN's --unitkl), with the Dirichlet too.
+  for (const LatentSpace* s : {&space, &dirichlet}) {
+    nn::Param<double> each;
+    each.value.resize(4, s->output_width());
+    nn::fill_uniform<double>(each.value, -1.0, 2.0, init);
+    EXPECT_LT(nn::gradient_error({&each},
+                                 [&](TapeD& t) {
+                                   return t.sum(s->kl_to_prior(t, s->per_step(t, t.param(each))));
+                                 }),
+              1e-6);
+  }
 }
 
 }  // namespace

@@ -114,7 +114,8 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
     throw std::invalid_argument("OCEAN: the batch needs one length per trajectory");
   bool padded = false;  // some trajectory ended early: mask its padding
   for (const int len : lengths) {
-    if (len < 1 || len > L) throw std::invalid_argument("OCEAN: a trajectory length is out of range");
+    if (len < 1 || len > L)
+      throw std::invalid_argument("OCEAN: a trajectory length is out of range");
     padded |= len < L;
   }
   nn::Tape<float>& t = tape_;
@@ -160,7 +161,8 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
 
   Var z = z_local, z_next = z_local_next, kl = kl_local;
   if (global_) {
-    const GlobalEncoder::Posteriors g = global_->posteriors(t, b.context, T, b.context_rows);
+    const GlobalEncoder::Posteriors g =
+        global_->posteriors(t, b.context, T, b.context_rows, config_.global_kl);
     const Var kl_global = g.kl;  // sum over tasks
     const Var z_global = t.repeat_rows(global_->space().sample(t, g.q, rng), rows_per_task);
     z = t.concat({z_global, z_local});

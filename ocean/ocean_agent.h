@@ -22,6 +22,7 @@ struct OceanAgentConfig {
   bool use_next_obs_in_context = false;       // context and local-encoder rows [s, a, r, s']
   std::optional<LatentSpace> global;          // empty: OCEAN w/o Global
   Product product = Product::kWeighted;       // OCEAN: weighted product of experts
+  GlobalKl global_kl = GlobalKl::kAggregate;  // kEachContext: OCEAN's --unitkl
   int encoder_size = 200, encoder_depth = 3;  // global encoder MLP
   LocalEncoderConfig local;                   // transition_dim is set from the dims
   double kl_lambda = 0.1;                     // weight of both KLs
@@ -68,14 +69,14 @@ class OceanAgent : public MetaAgent {
   LocalEncoder local_;
   Sac sac_;
   nn::Mat z_global_, obs_z_, feats_;
-  std::vector<float> row_;    // the last transition's context row
-  std::vector<float> block_;  // the transitions of the current tr-block
-  int step_ = 0;              // steps into the current trajectory
-  std::vector<int> index_;    // gather indices for training
+  std::vector<float> row_;                      // the last transition's context row
+  std::vector<float> block_;                    // the transitions of the current tr-block
+  int step_ = 0;                                // steps into the current trajectory
+  std::vector<int> index_;                      // gather indices for training
   std::vector<int> valid_rows_, valid_blocks_;  // trajectories that ended early: their real
   TransitionBatch valid_rl_;                    // rows, full local blocks, and those rows
   const TransitionBatch* rl_used_ = nullptr;    // the rows the critic and actor train on
-  nn::Var z_;                 // the critic's z for those rows on tape_ (rows, latent)
+  nn::Var z_;  // the critic's z for those rows on tape_ (rows, latent)
   nn::Tape<float> tape_;
 };
 
