@@ -19,7 +19,15 @@ enum class CheetahGoals {
   kVelocities,      // `stages` velocities U(low, high)
   kDirections,      // `stages` directions +-1, any order
   kHeldOutOrders,   // `stages` directions +-1; test orders held out of the train set
+  kOceanLists,      // OCEAN's fixed train / test direction lists (2 or 3 stages each)
 };
+
+// OCEAN's cheetah-multi-dir-complex lists (pairlab/ocean, rlkit/envs/cheetah_multi_dir_complex.py:
+// 16 tasks, the first 12 train and the last 4 test): each train order appears twice there, so a
+// uniform draw from these is a uniform draw from theirs.
+const std::vector<std::vector<double>> kOceanTrainLists = {{-1, 1},    {-1, 1, -1}, {-1, -1, 1},
+                                                           {-1, 1, 1}, {1, -1, 1},  {1, 1, -1}};
+const std::vector<std::vector<double>> kOceanTestLists = {{1, -1}, {1, -1, -1}};
 
 // Everything a cheetah family is configured by.
 struct CheetahConfig {
@@ -60,6 +68,10 @@ class CheetahFamily final : public Family {
       }
       if (config_.goals == CheetahGoals::kDirections) test_orders_ = train_orders_;
     }
+    if (config_.goals == CheetahGoals::kOceanLists) {
+      for (const auto& list : kOceanTrainLists) train_orders_.push_back(goals_of(list));
+      for (const auto& list : kOceanTestLists) test_orders_.push_back(goals_of(list));
+    }
   }
 
   TaskSet sample_tasks(uint64_t seed) const override {
@@ -77,14 +89,23 @@ class CheetahFamily final : public Family {
       const std::vector<Goals>& orders = test ? test_orders_ : train_orders_;
       Goals goals = config_.goals == CheetahGoals::kVelocities ? sample_velocities(rng)
                                                                : orders[rng.below(orders.size())];
-      std::vector<int> switches = sample_switch_steps(rng, config_.stages.stages,
-                                                      common().max_steps, config_.stages.jitter);
+      // A task's stages: its list's length for OCEAN's lists (a 2-stage list switches once, at
+      // max_steps / 2 + U(+-jitter), as OCEAN's code does), else the family's.
+      const int stages =
+          config_.goals == CheetahGoals::kOceanLists ? int(goals.size()) : config_.stages.stages;
+      std::vector<int> switches =
+          sample_switch_steps(rng, stages, common().max_steps, config_.stages.jitter);
       (test ? set.test : set.train).push_back(make_task(std::move(goals), std::move(switches)));
     }
     return set;
   }
 
  private:
+  static Goals goals_of(const std::vector<double>& directions) {
+    Goals goals;
+    for (double d : directions) goals.push_back({d});
+    return goals;
+  }
   static std::vector<double> flatten(const Goals& goals) {
     std::vector<double> flat;
     for (const auto& g : goals) flat.push_back(g[0]);
@@ -163,7 +184,18 @@ std::unique_ptr<Family> make_family(std::string name, const nlohmann::json& para
     config.high = reader.number("high", config.high, config.low, 100);
   }
   if (config.goals == CheetahGoals::kHeldOutOrders) {
-    config.held_out = read_held_out(reader, config.stages.stages);
+    const nlohmann::json orders = reader.value("orders", "held-out");
+    if (orders == "ocean") {
+      // The lists fix each task's stages; a "stages" or "held_out" would be ignored, so refuse it.
+      for (const char* key : {"stages", "held_out"})
+        if (params.is_object() && params.contains(key))
+          reader.fail(key, "does not apply with \"orders\": \"ocean\" (OCEAN's fixed lists)");
+      config.goals = CheetahGoals::kOceanLists;
+    } else if (orders == "held-out") {
+      config.held_out = read_held_out(reader, config.stages.stages);
+    } else {
+      reader.fail("orders", "must be \"held-out\" or \"ocean\", got " + orders.dump());
+    }
   }
   return std::make_unique<CheetahFamily>(std::move(name), reader, std::move(config), common);
 }

@@ -78,9 +78,13 @@ std::unique_ptr<Family> make_cheetah_multi_vel_family(const nlohmann::json& para
 // +-1 equally likely; switches at 500 * k / stages + U(+-jitter = 25). 50 / 10 tasks, 500 steps.
 std::unique_ptr<Family> make_cheetah_multi_direc_family(const nlohmann::json& params);
 
-// cheetah-multi-direc-complex (OCEAN): as cheetah-multi-direc, but the direction orders in
-// `held_out` (default: the alternating orders, [[1, -1, 1], [-1, 1, -1]] for 3 stages, [[-1, 1]]
-// for 2) are the only ones in the test set and never appear in the train set.
+// cheetah-multi-direc-complex (OCEAN): as cheetah-multi-direc, but the test set's direction orders
+// never appear in the train set. `orders`: "held-out" (default): the orders in `held_out`
+// (default: the alternating orders, [[1, -1, 1], [-1, 1, -1]] for 3 stages, [[-1, 1]] for 2) are
+// the test set's; "ocean": OCEAN's code's fixed lists, train [-1, 1], [-1, 1, -1], [-1, -1, 1],
+// [-1, 1, 1], [1, -1, 1], [1, 1, -1] and test [1, -1], [1, -1, -1], each task drawing one list
+// uniformly (2-stage lists switch once at 250 + U(+-jitter)). The paper's figure ran OCEAN's code,
+// so its preset uses "ocean".
 std::unique_ptr<Family> make_cheetah_multi_direc_complex_family(const nlohmann::json& params);
 
 }  // namespace ocean::tasks

@@ -135,6 +135,33 @@ TEST(Cheetah, ComplexTestOrdersNeverAppearInTraining) {
                std::invalid_argument);
 }
 
+// OCEAN's own lists: test [1, -1] and [1, -1, -1] only, train the six others, both 2- and
+// 3-stage tasks, a 2-stage task switching once near step 250.
+TEST(Cheetah, ComplexWithOceansListsDrawsThem) {
+  const auto family = make_cheetah_multi_direc_complex_family({{"orders", "ocean"}});
+  const TaskSet set = family->sample_tasks(5);
+  ASSERT_EQ(set.train.size(), 50u);
+  ASSERT_EQ(set.test.size(), 10u);
+  std::set<std::vector<double>> train, test;
+  for (const Task& t : set.train) {
+    train.insert(order_of(t));
+    ASSERT_EQ(t.switch_steps.size() + 1, t.goals.size());
+    if (t.goals.size() == 2) {
+      EXPECT_NEAR(t.switch_steps[0], 250, 25);
+    }
+  }
+  for (const Task& t : set.test) test.insert(order_of(t));
+  const std::set<std::vector<double>> ocean_train = {{-1, 1},    {-1, 1, -1}, {-1, -1, 1},
+                                                     {-1, 1, 1}, {1, -1, 1},  {1, 1, -1}};
+  const std::set<std::vector<double>> ocean_test = {{1, -1}, {1, -1, -1}};
+  EXPECT_EQ(train, ocean_train);  // 50 draws from 6 lists: every one appears
+  EXPECT_EQ(test, ocean_test);
+  EXPECT_THROW(make_cheetah_multi_direc_complex_family({{"orders", "ocean"}, {"stages", 2}}),
+               std::invalid_argument);
+  EXPECT_THROW(make_cheetah_multi_direc_complex_family({{"orders", "ocan"}}),
+               std::invalid_argument);
+}
+
 TEST(Cheetah, PlainMultiDirecDrawsEveryOrder) {
   const auto family = make_cheetah_multi_direc_family({});
   std::set<std::vector<double>> orders;
