@@ -11,3 +11,8 @@ if(TARGET ocean_vs_pearl_test)
   target_compile_definitions(ocean_vs_pearl_test PRIVATE
     OCEAN_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets")
 endif()
+ocean_add_test(paper_presets_test ${CMAKE_CURRENT_LIST_DIR}/paper_presets_test.cpp ocean_harness)
+if(TARGET paper_presets_test)
+  target_compile_definitions(paper_presets_test PRIVATE
+    OCEAN_PAPER_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets/paper")
+endif()

@@ -1,0 +1,156 @@
+// The paper's presets (results/presets/paper/): every file loads and validates, fits its task's
+// episode, and sets the keys that define its experiment to the values written here (from the
+// paper's appendix and OCEAN's launch scripts; the presets' "comment" keys say which is which),
+// so an accidental edit of a preset fails this test.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "bench/config.h"
+#include "ocean/latent_space.h"
+#include "tasks/registry.h"
+
+namespace ocean::bench {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+const json kMujoco = {{"critic", "v"},
+                      {"num_iterations", 300},
+                      {"num_train_steps_per_itr", 4000},
+                      {"max_path_length", 500},
+                      {"kl_lambda", 10.0},
+                      {"meta_batch", 10},
+                      {"num_tasks_sample", 10},
+                      {"embedding_batch_size", 256},
+                      {"num_evals", 1},
+                      {"num_steps_per_eval", 2000},
+                      {"sample_tasks_with_replacement", false},
+                      {"product", "weighted"},
+                      {"encoder_size", 300}};
+const json kCheetah = {{"num_initial_steps", 2000}, {"num_steps_prior", 500}};
+const json kHumanoid = {
+    {"num_initial_steps", 2100}, {"num_steps_prior", 400}, {"num_extra_rl_steps_posterior", 600}};
+const json kDirichlet = json::parse(R"([{"family":"dirichlet","groups":2,"dim":3,"alpha0":0.8}])");
+const json kCategorical = json::parse(R"([{"family":"categorical","groups":2,"dim":3}])");
+const json kOcean = {{"agent", "ocean"}, {"latent", kDirichlet}, {"local_latent", kCategorical}};
+const json kPearl = {{"agent", "pearl"},
+                     {"latent", json::parse(R"([{"family":"gaussian","groups":1,"dim":12}])")},
+                     {"unit_kl", false}};
+const json kCheetahOcean = {
+    {"temporal_resolution", 100}, {"tr_input", "block"}, {"unit_kl", false}};
+const json kHumanoidVrnn = {{"temporal_resolution", 50}, {"tr_input", "every"}, {"unit_kl", true}};
+const json kCheetahTasks = {{"train_tasks", 50}, {"test_tasks", 10}};
+const json kHumanoidTasks = {{"train_tasks", 15}, {"test_tasks", 5}};
+
+json with(json a, const json& b) {
+  a.update(b);
+  return a;
+}
+
+// Preset name -> the parts whose keys it must set (a later part overrides an earlier one).
+std::map<std::string, std::vector<json>> table() {
+  std::map<std::string, std::vector<json>> t;
+  for (const auto& [tag, lo, hi] : {std::tuple{"m1-3", -1, 3}, std::tuple{"0-5", 0, 5}}) {
+    const json task = {{"task", "cheetah-multi-vel"},
+                       {"task_params", with(kCheetahTasks, {{"low", lo}, {"high", hi}})},
+                       {"num_extra_rl_steps_posterior", 600}};
+    t[std::string("cheetah-multi-vel-") + tag + "-ocean"] = {kMujoco, kCheetah, kOcean,
+                                                             kCheetahOcean, task};
+    t[std::string("cheetah-multi-vel-") + tag + "-pearl"] = {kMujoco, kCheetah, kPearl, task};
+  }
+  const json complex = {{"task", "cheetah-multi-direc-complex"},
+                        {"task_params", with(kCheetahTasks, {{"orders", "ocean"}})},
+                        {"num_extra_rl_steps_posterior", 700}};
+  const json direc = {{"task", "cheetah-multi-direc"},
+                      {"task_params", with(kCheetahTasks, {{"stages", 3}})},
+                      {"num_extra_rl_steps_posterior", 700}};
+  const json fwd_back = {{"task", "cheetah-fwd-back"},
+                         {"task_params", {{"train_tasks", 2}, {"test_tasks", 2}}}};
+  for (const auto& [name, task] :
+       {std::pair{"cheetah-multi-direc-complex", complex}, std::pair{"cheetah-multi-direc", direc},
+        std::pair{"cheetah-fwd-back", fwd_back}}) {
+    t[std::string(name) + "-ocean"] = {kMujoco, kCheetah, kOcean, kCheetahOcean, task};
+    t[std::string(name) + "-pearl"] = {kMujoco, kCheetah, kPearl, task};
+  }
+  const json direc_h = {{"task", "humanoid-multi-direc"}, {"task_params", kHumanoidTasks}};
+  t["humanoid-multi-direc-ocean"] = {kMujoco, kHumanoid, kOcean, kHumanoidVrnn, direc_h};
+  t["humanoid-multi-direc-ocean-rnn"] = {kMujoco,
+                                         kHumanoid,
+                                         kOcean,
+                                         direc_h,
+                                         {{"agent", "ocean-rnn"},
+                                          {"temporal_resolution", 20},
+                                          {"tr_input", "block"},
+                                          {"unit_kl", true}}};
+  t["humanoid-multi-direc-ocean-no-global"] = {
+      kMujoco,
+      kHumanoid,
+      kHumanoidVrnn,
+      direc_h,
+      {{"agent", "ocean-no-global"}, {"local_latent", kCategorical}}};
+  t["humanoid-multi-direc-pearl"] = {kMujoco, kHumanoid, kPearl, direc_h};
+  t["humanoid-multi-direc-stochastic-pearl"] = {
+      kMujoco,
+      kHumanoid,
+      kPearl,
+      direc_h,
+      {{"agent", "stochastic-pearl"}, {"stochastic_pearl_resample", "step"}}};
+  for (const auto& [tag, radius] :
+       {std::pair{"0.2", 0.2}, std::pair{"0.5", 0.5}, std::pair{"2", 2.0}}) {
+    const json goal = {{"task", "humanoid-multi-goal"},
+                       {"task_params", with(kHumanoidTasks, {{"radius", radius}})}};
+    t[std::string("humanoid-multi-goal-") + tag + "-ocean"] = {kMujoco, kHumanoid, kOcean,
+                                                               kHumanoidVrnn, goal};
+    t[std::string("humanoid-multi-goal-") + tag + "-pearl"] = {kMujoco, kHumanoid, kPearl, goal};
+  }
+  // The point-robot table: 6 numbers of global latent, no local one.
+  const json point = {{"task", "point-robot-dirichlet"},
+                      {"task_params", {{"train_tasks", 80}, {"test_tasks", 20}}},
+                      {"agent", "pearl"},
+                      {"product", "weighted"},
+                      {"max_path_length", 20}};
+  t["point-robot-latents-gaussian"] = {
+      point, {{"latent", json::parse(R"([{"family":"gaussian","groups":1,"dim":6}])")}}};
+  t["point-robot-latents-categorical"] = {
+      point, {{"latent", json::parse(R"([{"family":"categorical","groups":3,"dim":2}])")}}};
+  t["point-robot-latents-dirichlet"] = {
+      point, {{"latent", json::parse(R"([{"family":"dirichlet","groups":3,"dim":2}])")}}};
+  return t;
+}
+
+TEST(PaperPresets, EachSetsItsExperimentsKeys) {
+  const std::map<std::string, std::vector<json>> expected = table();
+  std::set<std::string> found;
+  for (const auto& entry : fs::directory_iterator(OCEAN_PAPER_PRESETS_DIR)) {
+    const std::string name = entry.path().stem().string();
+    if (entry.path().extension() != ".json" || name[0] == '_') continue;  // "_": shared bases
+    found.insert(name);
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(expected.count(name)) << "a preset this test does not know";
+    const Config c = load_config(entry.path().string());
+    EXPECT_NO_THROW(validate(c));
+    const json got = to_json(c);
+    json want = json::object();  // the parts in order, a later one overriding
+    for (const json& part : expected.at(name)) want.update(part);
+    for (auto it = want.begin(); it != want.end(); ++it)
+      EXPECT_EQ(got.at(it.key()), it.value()) << it.key();
+    EXPECT_EQ(c.run_dir, "runs/paper/" + name);
+    // Its task's episode fits the trajectory cap, and the latent has the paper's size: 12
+    // numbers for the MuJoCo tasks (6 global + 6 local for OCEAN), 6 for the point robot.
+    const auto family = tasks::make_family(c.task, c.task_params);
+    EXPECT_LE(family->dims().max_steps, c.max_path_length);
+    int width = 0;
+    if (c.agent != "ocean-no-global") width += LatentSpace::from_json(c.latent).sample_width();
+    if (c.agent.rfind("ocean", 0) == 0)
+      width += LatentSpace::from_json(c.local_latent).sample_width();
+    EXPECT_EQ(width, c.agent == "ocean-no-global" ? 6 : c.task.rfind("point", 0) == 0 ? 6 : 12);
+  }
+  for (const auto& [name, parts] : expected) EXPECT_TRUE(found.count(name)) << name << " missing";
+}
+
+}  // namespace
+}  // namespace ocean::bench
