@@ -4,8 +4,10 @@
 #include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -134,10 +136,15 @@ int train_command(std::span<char*> args) {
   return guarded("train", [&] {
     ocean::bench::Config c = ocean::bench::load_config(args[0]);
     for (char* a : args.subspan(1)) ocean::bench::apply_override(c, a);
-    ocean::bench::validate(c);
-    ocean::bench::Trainer t(c);
-    t.run(std::cerr);
-    return report(t);
+    std::unique_ptr<ocean::bench::Trainer> t;
+    try {  // a value the config (with its overrides) may not take: name the file too
+      ocean::bench::validate(c);
+      t = std::make_unique<ocean::bench::Trainer>(c);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(args[0]) + ": " + e.what());
+    }
+    t->run(std::cerr);
+    return report(*t);
   });
 }
 
