@@ -51,6 +51,7 @@ class ContextAgent : public MetaAgent {
   const nn::Mat& z() const { return z_; }
   /// The current belief's parameters.
   const PosteriorValue<float>& belief() const { return global_.belief(); }
+  /// The global encoder (its posteriors and KLs, for tests).
   GlobalEncoder& global_encoder() { return global_; }
   Sac& sac() { return sac_; }
 
