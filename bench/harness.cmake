@@ -14,3 +14,8 @@ foreach(t IN ITEMS config_test ocean_vs_pearl_test on_policy_test)
     target_compile_definitions(${t} PRIVATE OCEAN_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets")
   endif()
 endforeach()
+ocean_add_test(paper_presets_test ${CMAKE_CURRENT_LIST_DIR}/paper_presets_test.cpp ocean_harness)
+if(TARGET paper_presets_test)
+  target_compile_definitions(paper_presets_test PRIVATE
+    OCEAN_PAPER_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets/paper")
+endif()

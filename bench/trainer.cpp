@@ -87,8 +87,18 @@ Trainer::Trainer(Config config, bool fresh)
   family_ = tasks::make_family(config_.task, config_.task_params);
   task_set_ = family_->sample_tasks(uint64_t(config_.seed));
   const tasks::EnvDims dims = family_->dims();
-  max_path_ = config_.max_path_length > 0 ? std::min(config_.max_path_length, dims.max_steps)
-                                          : dims.max_steps;
+  // A cap below the episode would cut every episode before its later goal switches.
+  if (config_.max_path_length < dims.max_steps)
+    throw std::invalid_argument(
+        "config key 'max_path_length': " + std::to_string(config_.max_path_length) +
+        " is shorter than the " + std::to_string(dims.max_steps) + "-step episodes of task " +
+        config_.task + " (set it to " + std::to_string(dims.max_steps) +
+        ", or shorten the episodes with task_params.max_steps)");
+  max_path_ = dims.max_steps;
+  if (config_.replay_buffer_size < max_path_)
+    throw std::invalid_argument(
+        "config key 'replay_buffer_size': " + std::to_string(config_.replay_buffer_size) +
+        " holds less than one " + std::to_string(max_path_) + "-step trajectory");
   Rng init(uint64_t(config_.seed) * 4);
   agent_ = make_agent(config_, dims.obs_dim, dims.act_dim, init);
   obs_.resize(dims.obs_dim);
@@ -209,11 +219,9 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
   }
   StepLog log{trajectories};
   for (const tasks::Task& task : tasks) {
-    if (!env)
-      env = family_->make_env(task);
-    else
-      env->set_task(task);
+    if (!env) env = family_->make_env(task);
     for (int run = 0; run < config_.num_evals; ++run) {
+      env->set_task(task);  // each run starts the task's schedule afresh (OCEAN's reset_task)
       std::vector<double> returns;
       agent_->reset_belief();
       for (int n = 0; n < config_.num_steps_per_eval;) {
@@ -258,9 +266,14 @@ void Trainer::train_step(Row& sums) {
 void Trainer::off_policy_iteration(Row& metrics, Row& timing) {
   const int num_train = int(task_set_.train.size());
   const auto t0 = Clock::now();
+  // A visit to a task restarts its schedule (OCEAN's reset_task); it matters only when the
+  // schedule does not restart with every episode (schedule_restarts_each_episode false).
+  auto visit = [&](int task) { train_envs_[task]->set_task(task_set_.train[size_t(task)]); };
   if (iteration_ == 0)  // PEARL: every train task collects from the prior first
-    for (int task = 0; task < num_train; ++task)
+    for (int task = 0; task < num_train; ++task) {
+      visit(task);
       collect(task, config_.num_initial_steps, false, true);
+    }
   for (int i = 0; i < config_.num_tasks_sample; ++i) {
     int task;
     if (config_.sample_tasks_with_replacement) {
@@ -274,6 +287,7 @@ void Trainer::off_policy_iteration(Row& metrics, Row& timing) {
       task = task_order_.back();
       task_order_.pop_back();
     }
+    visit(task);
     enc_[task].clear();
     if (config_.num_steps_prior > 0) collect(task, config_.num_steps_prior, false, true);
     if (config_.num_steps_posterior > 0) collect(task, config_.num_steps_posterior, true, true);
