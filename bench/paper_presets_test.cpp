@@ -43,6 +43,13 @@ const json kPearl = {{"agent", "pearl"},
 const json kCheetahOcean = {
     {"temporal_resolution", 100}, {"tr_input", "block"}, {"unit_kl", false}};
 const json kHumanoidVrnn = {{"temporal_resolution", 50}, {"tr_input", "every"}, {"unit_kl", true}};
+// RL2 as ProMP's full_code ran it, on the paper's 500-step episodes.
+const json kRl2 = {{"agent", "rl2"},           {"rl2_cell", "lstm"},   {"rl2_hidden", 64},
+                   {"episodes_per_trial", 2},  {"rl2_trials", 100},    {"rl2_epochs", 5},
+                   {"rl2_minibatch", 0},       {"rl2_bptt", 32},       {"rl2_credit", "episode"},
+                   {"rl2_baseline", "linear"}, {"rl2_baseline_fit", "task"},
+                   {"gae_lambda", 1.0},        {"lr", 1e-3},           {"num_iterations", 501},
+                   {"max_path_length", 500},   {"num_steps_per_eval", 1000}};
 const json kCheetahTasks = {{"train_tasks", 50}, {"test_tasks", 10}};
 const json kHumanoidTasks = {{"train_tasks", 15}, {"test_tasks", 5}};
 
@@ -61,6 +68,9 @@ std::map<std::string, std::vector<json>> table() {
     t[std::string("cheetah-multi-vel-") + tag + "-ocean"] = {kMujoco, kCheetah, kOcean,
                                                              kCheetahOcean, task};
     t[std::string("cheetah-multi-vel-") + tag + "-pearl"] = {kMujoco, kCheetah, kPearl, task};
+    if (std::string(tag) == "m1-3")  // the main figure's RL2
+      t["cheetah-multi-vel-m1-3-rl2"] = {kRl2, {{"task", task["task"]},
+                                                {"task_params", task["task_params"]}}};
   }
   const json complex = {{"task", "cheetah-multi-direc-complex"},
                         {"task_params", with(kCheetahTasks, {{"orders", "ocean"}})},
@@ -93,6 +103,9 @@ std::map<std::string, std::vector<json>> table() {
       direc_h,
       {{"agent", "ocean-no-global"}, {"local_latent", kCategorical}}};
   t["humanoid-multi-direc-pearl"] = {kMujoco, kHumanoid, kPearl, direc_h};
+  t["humanoid-multi-direc-rl2"] = {kRl2, direc_h};
+  t["cheetah-multi-direc-rl2"] = {kRl2, {{"task", "cheetah-multi-direc"},
+                                         {"task_params", direc["task_params"]}}};
   t["humanoid-multi-direc-stochastic-pearl"] = {
       kMujoco,
       kHumanoid,
@@ -106,6 +119,7 @@ std::map<std::string, std::vector<json>> table() {
     t[std::string("humanoid-multi-goal-") + tag + "-ocean"] = {kMujoco, kHumanoid, kOcean,
                                                                kHumanoidVrnn, goal};
     t[std::string("humanoid-multi-goal-") + tag + "-pearl"] = {kMujoco, kHumanoid, kPearl, goal};
+    t[std::string("humanoid-multi-goal-") + tag + "-rl2"] = {kRl2, goal};
   }
   // The point-robot table: 6 numbers of global latent, no local one.
   const json point = {{"task", "point-robot-dirichlet"},
@@ -143,6 +157,7 @@ TEST(PaperPresets, EachSetsItsExperimentsKeys) {
     // numbers for the MuJoCo tasks (6 global + 6 local for OCEAN), 6 for the point robot.
     const auto family = tasks::make_family(c.task, c.task_params);
     EXPECT_LE(family->dims().max_steps, c.max_path_length);
+    if (c.agent == "rl2") continue;  // no latent: its memory is the recurrent state
     int width = 0;
     if (c.agent != "ocean-no-global") width += LatentSpace::from_json(c.latent).sample_width();
     if (c.agent.rfind("ocean", 0) == 0)
