@@ -55,6 +55,7 @@ add_subdirectory(tasks)
 add_subdirectory(ocean)
 add_subdirectory(baselines)
 add_subdirectory(bench)
+add_subdirectory(python)  # the Python package, when pybind11 and NumPy are found
 
 if(OCEAN_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter)

@@ -112,7 +112,7 @@ void print_evaluation(const ocean::bench::Evaluation& e, const ocean::tasks::Tas
 // Evaluates on the test tasks and prints the table; with `trajectories`, every step goes there
 // as CSV (written atomically).
 int report(ocean::bench::Trainer& t, const std::string& trajectories = "") {
-  const uint64_t seed = uint64_t(t.config().seed) * 7919 + uint64_t(t.iteration());
+  const uint64_t seed = t.eval_seed();
   ocean::bench::Evaluation e;
   if (trajectories.empty())
     e = t.evaluate(t.task_set().test, seed);

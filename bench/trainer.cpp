@@ -332,7 +332,7 @@ void Trainer::run(std::ostream& progress, int stop_after) {
     metrics["env_steps"] = double(env_steps_);
     metrics["train_steps"] = double(train_steps_);
     if (iteration_ % config_.eval_every == 0 || iteration_ == config_.num_iterations) {
-      const uint64_t seed = uint64_t(config_.seed) * 7919 + uint64_t(iteration_);
+      const uint64_t seed = eval_seed();
       const Evaluation test = evaluate(task_set_.test, seed);
       metrics["test_return"] = test.final_return();
       const std::vector<double> by = test.by_trajectory();

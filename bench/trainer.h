@@ -6,6 +6,7 @@
 // config.json, tasks.json, metrics.csv / metrics.jsonl (deterministic for a seed), timing.csv (wall
 // clock), checkpoint.bin (written atomically every checkpoint_every iterations and at the end).
 
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -56,6 +57,13 @@ class Trainer {
   const Config& config() const { return config_; }
   const tasks::TaskSet& task_set() const { return task_set_; }
   int iteration() const { return iteration_; }
+  /// The agent, e.g. for the Python bindings to act with a loaded checkpoint's agent.
+  MetaAgent& agent() { return *agent_; }
+  /// The seed of the test evaluation at the current iteration (the metrics log's and `ocean
+  /// eval`'s).
+  uint64_t eval_seed() const { return uint64_t(config_.seed) * 7919 + uint64_t(iteration_); }
+  /// The seed of the next env reset of a rollout; counts it (the counter is checkpointed).
+  uint64_t next_env_seed() { return config_.seed * 1000003ULL + env_seeds_++; }
   const MetricsLog& metrics() const { return *log_; }
 
  private:
@@ -86,7 +94,6 @@ class Trainer {
   void evaluate_stochastic(Row& metrics, uint64_t seed);
   void save_checkpoint() const;
   void load_checkpoint(const std::string& path);
-  uint64_t next_env_seed() { return config_.seed * 1000003ULL + env_seeds_++; }
 
   Config config_;
   std::unique_ptr<tasks::Family> family_;

@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 required=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-          libbox2d-dev libbullet-dev)
+          libbox2d-dev libbullet-dev
+          pybind11-dev python3-dev python3-numpy)  # the Python package ocean_bench (python/)
 optional=(libmujoco-dev libqhull-dev)  # only for the MuJoCo comparison in the benchmarks
 
 missing() {
