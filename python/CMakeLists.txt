@@ -20,7 +20,8 @@ if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
 if(NOT Python3_NumPy_FOUND OR NOT pybind11_FOUND)
-  message(STATUS "ocean_bench (Python) not built: needs pybind11-dev and python3-numpy")
+  message(STATUS "ocean_bench (Python) not built: needs pybind11 (pybind11-dev) and NumPy for "
+                 "${Python3_EXECUTABLE} (python3-numpy)")
   return()
 endif()
 message(STATUS "ocean_bench (Python) for ${Python3_EXECUTABLE}")
@@ -57,7 +58,8 @@ add_custom_target(ocean_bench_package ALL DEPENDS ${package_dir}/__init__.py oce
 
 if(OCEAN_BUILD_TESTS)
   foreach(test env_test agent_test gymnasium_test examples_test)
-    add_test(NAME python_${test} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/${test}.py)
+    add_test(NAME python_${test}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/${test}.py)
     set_tests_properties(python_${test} PROPERTIES TIMEOUT 300
         ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};OCEAN_BINARY=$<TARGET_FILE:ocean>")
   endforeach()

@@ -66,7 +66,8 @@ def main():
     }
     failed = False
     for name, (cpp, py) in runs.items():
-        label = "single env" if name == "single" else f"vector env of {args.envs}, {args.threads} threads"
+        label = ("single env" if name == "single" else
+                 f"vector env of {args.envs}, {args.threads} threads")
         ratios = []
         for r in range(args.repeats):
             c, q = cpp(), py()

@@ -184,11 +184,13 @@ class VectorEnv(_VectorBase):
 
     reset and step return the same read-only arrays every call, rewritten in place by the next
     call (copy what you keep): obs (N, obs_dim) is the C++ batch's own buffer, rewards (N),
-    terminated (N) and truncated (N) the step's values; actions (N, act_dim) are read in place. Auto-reset follows gymnasium's
-    same-step mode: an env whose episode ended is reset within the step, obs holds its new first
-    observation, and info["final_obs"][i] (with info["_final_obs"][i] True) the last observation
-    of the episode that ended. Env i is reset with seed + i, its k-th auto-reset with
-    seed + i + N k."""
+    terminated (N) and truncated (N) the step's values; actions (N, act_dim) are read in place.
+    Auto-reset follows gymnasium's same-step mode (gymnasium 1.x defaults to next-step): an env
+    whose episode ended is reset within the step, obs holds its new first observation, and
+    info["final_obs"][i] (with info["_final_obs"][i] True) the last observation of the episode
+    that ended; rewards, terminated and truncated are the ended episode's last step's. info also
+    holds each env's stage and goal (N) and (N, goal_dim). Env i is reset with seed + i, its
+    k-th auto-reset with seed + i + N k."""
 
     metadata = {"render_modes": [], "autoreset_mode": _same_step()}
     render_mode = None
