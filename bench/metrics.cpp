@@ -54,7 +54,6 @@ void MetricsLog::append(const Row& metrics, const Row& timing) {
 void MetricsLog::restore(std::vector<Row> metrics, std::vector<Row> timing) {
   metrics_ = std::move(metrics);
   timing_ = std::move(timing);
-  write();
 }
 
 void MetricsLog::write() const {

@@ -19,7 +19,8 @@ class MetricsLog {
 
   /// Appends a row of deterministic metrics and one of timings; rewrites the files atomically.
   void append(const Row& metrics, const Row& timing);
-  /// Replaces the history (on resume), rewriting the files.
+  /// Replaces the history (from a checkpoint); the files are rewritten at the next append, so
+  /// opening a run to read it writes nothing.
   void restore(std::vector<Row> metrics, std::vector<Row> timing);
   const std::vector<Row>& metrics() const { return metrics_; }
   const std::vector<Row>& timing() const { return timing_; }

@@ -155,6 +155,21 @@ TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
             slurp(fs::path(split.run_dir) / "metrics.jsonl"));
 }
 
+// ocean eval and Python's load_agent open a run only to read it.
+TEST(Trainer, OpenWritesNothingIntoTheRun) {
+  Config c = tiny("open");
+  c.num_iterations = 1;
+  std::ostringstream log;
+  Trainer(c).run(log);
+  std::map<std::string, fs::file_time_type> before;
+  for (const auto& f : fs::directory_iterator(c.run_dir)) before[f.path()] = f.last_write_time();
+  std::unique_ptr<Trainer> t = Trainer::open(c.run_dir);
+  t->evaluate(t->task_set().test, t->eval_seed());
+  std::map<std::string, fs::file_time_type> after;
+  for (const auto& f : fs::directory_iterator(c.run_dir)) after[f.path()] = f.last_write_time();
+  EXPECT_EQ(before, after);
+}
+
 TEST(Trainer, TruncatedCheckpointIsAnError) {
   Config c = tiny("truncated");
   c.num_iterations = 1;
