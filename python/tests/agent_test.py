@@ -1,8 +1,8 @@
 """Tests against the `ocean` program (OCEAN_BINARY): task_sets equals a run's tasks.json; the
 Python env, given the seeds and actions of `ocean eval --trajectories`, reproduces the C++ env's
 trajectory byte for byte; load_agent replays `ocean eval` (examples/replay_eval.py) with the same
-returns and every step identical; bad checkpoints raise. Two tiny runs: PEARL on a 3-stage
-cheetah, OCEAN (with its local encoder) on the two-goal point robot."""
+returns and every step identical; bad checkpoints raise. Three tiny runs: PEARL on a 3-stage
+cheetah, OCEAN (with its local encoder) on the two-goal point robot, RL2 on the point robot."""
 
 import csv
 import json
@@ -35,6 +35,9 @@ RUNS = {
               "local_latent": [{"family": "categorical", "groups": 1, "dim": 3}],
               "temporal_resolution": 5, "num_initial_steps": 80, "num_steps_prior": 40,
               "num_extra_rl_steps_posterior": 40, "num_steps_per_eval": 120},
+    "rl2": {"agent": "rl2", "task": "point-robot", "seed": 7,
+            "task_params": {"train_tasks": 3, "test_tasks": 2}, "rl2_hidden": 8, "rl2_trials": 2,
+            "rl2_epochs": 1, "episodes_per_trial": 2, "num_steps_per_eval": 60},
 }
 
 
