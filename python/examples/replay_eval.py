@@ -21,8 +21,8 @@ def replay_eval(agent, on_step=None):
     agent.seed(agent.eval_seed)
     returns = []
     for k, task in enumerate(agent.task_sets["test"]):
-        options = {"task": task}  # set once per task: the schedule runs on if it does not restart
         for run in range(c["num_evals"]):
+            options = {"task": task}  # each run starts the task's schedule afresh
             agent.reset_belief()
             rets, n = [], 0
             while n < c["num_steps_per_eval"]:

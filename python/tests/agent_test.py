@@ -106,11 +106,11 @@ class AgentTest(unittest.TestCase):
         for name, (run_dir, _, trajs) in self.runs.items():
             agent = ocean_bench.load_agent(run_dir)  # only for the env seeds ocean eval used
             env = agent.make_env()
-            task = None
-            for (k, _, _), t in trajs.items():  # in the order ocean eval ran them
+            task_run = None
+            for (k, run_, _), t in trajs.items():  # in the order ocean eval ran them
                 options = None
-                if k != task:
-                    task, options = k, {"task": agent.task_sets["test"][k]}
+                if (k, run_) != task_run:  # each run starts the task's schedule afresh
+                    task_run, options = (k, run_), {"task": agent.task_sets["test"][k]}
                 obs, _ = env.reset(seed=agent.next_env_seed(), options=options)
                 for s, action in enumerate(t["action"]):
                     self.assertEqual(obs.tobytes(), t["obs"][s].tobytes(), f"{name} {k} step {s}")
