@@ -1,10 +1,13 @@
 #include "bench/metrics.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "agents/nn/serialize.h"
 
@@ -43,7 +46,44 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
   });
 }
 
+// Splits one CSV line at commas (MetricsLog writes no quoted fields).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
 }  // namespace
+
+std::vector<Row> read_metrics_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open metrics file");
+  std::string line;
+  if (!std::getline(in, line)) return {};
+  const std::vector<std::string> names = split_csv(line);
+  std::vector<Row> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    const std::vector<std::string> fields = split_csv(line);
+    if (fields.size() != names.size())
+      throw std::runtime_error(path + ": line " + std::to_string(n) + " has " +
+                               std::to_string(fields.size()) + " fields, the header " +
+                               std::to_string(names.size()));
+    Row& row = rows.emplace_back();
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (fields[i].empty()) continue;
+      char* end = nullptr;
+      const double v = std::strtod(fields[i].c_str(), &end);
+      if (end == fields[i].c_str() || *end != '\0')
+        throw std::runtime_error(path + ": line " + std::to_string(n) + ": '" + fields[i] +
+                                 "' in column '" + names[i] + "' is not a number");
+      row[names[i]] = v;
+    }
+  }
+  return rows;
+}
 
 void MetricsLog::append(const Row& metrics, const Row& timing) {
   metrics_.push_back(metrics);

@@ -30,6 +30,10 @@ class MetricsLog {
   std::vector<Row> metrics_, timing_;
 };
 
+/// Reads a metrics.csv or timing.csv written by MetricsLog: one Row per line, an empty field
+/// left out of its row. Throws std::runtime_error naming the file when it is missing or malformed.
+std::vector<Row> read_metrics_csv(const std::string& path);
+
 /// Formats a value for CSV: shortest exact form for doubles ("%.17g"), integers as integers.
 std::string format_value(double v);
 

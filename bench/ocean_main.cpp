@@ -14,6 +14,8 @@
 #include "agents/nn/serialize.h"
 #include "bench/config.h"
 #include "bench/micro.h"
+#include "bench/report.h"
+#include "bench/sweep.h"
 #include "bench/trainer.h"
 #include "sim/half_cheetah.h"
 #include "sim/humanoid.h"
@@ -274,6 +276,11 @@ const Command kCommands[] = {
      "evaluate a checkpoint on its test tasks (optionally writing every step)", eval_command},
     {"bench", "update|rollout|rl2 [--threads N]",
      "time a PEARL-sized update, the rollout loop, or RL2's rollout and PPO update", bench_command},
+    {"sweep", "SPEC.json [--backend local|slurm] [--jobs N] | status|resubmit SWEEP_DIR",
+     "run a sweep here or on Slurm; its status; resubmit its unfinished runs",
+     ocean::bench::sweep_command},
+    {"report", "SWEEP_DIR|RUN_DIR... [--metric M] [--by k1,k2] [--diff A,B]",
+     "tables with bootstrap intervals and learning curves (SVG) of runs", ocean::bench::report_command},
     {"describe", "ROBOT", "print a robot's model description as JSON", describe_command},
 };
 

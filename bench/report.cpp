@@ -1,0 +1,364 @@
+#include "bench/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "agents/nn/serialize.h"
+#include "bench/stats.h"
+#include "bench/sweep.h"
+
+namespace ocean::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+constexpr int kOk = 0, kRunError = 1, kUsageError = 2;
+constexpr double kLevel = 0.95;
+constexpr int kCurveResamples = 2000;
+constexpr size_t kLastN = 10;
+const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                               "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+
+const char* const kUsage =
+    "usage: ocean report SWEEP_DIR|RUN_DIR|FOLDER_OF_RUNS... [--metric test_return] [--by k1,k2]\n"
+    "                    [--diff GROUP_A,GROUP_B] [--out DIR] [--title TEXT]\n"
+    "  groups runs by sweep axes or config keys (default: the sweep's axes but seed, else agent);\n"
+    "  writes DIR/METRIC.md and DIR/METRIC.svg (+ .png with rsvg-convert; DIR: beside the first\n"
+    "  path) and prints the Markdown\n";
+
+ReportRun read_run(const fs::path& dir, const Json& labels) {
+  ReportRun r;
+  r.dir = dir.string();
+  r.labels = labels;
+  std::ifstream in(dir / "config.json");
+  if (!in) throw std::invalid_argument(r.dir + ": no config.json");
+  try {
+    r.config = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw std::invalid_argument((dir / "config.json").string() + ": invalid JSON: " + e.what());
+  }
+  if (fs::exists(dir / "metrics.csv")) r.metrics = read_metrics_csv((dir / "metrics.csv").string());
+  return r;
+}
+
+// The label of a run under key `key`: its sweep axis label, else its config value.
+std::string key_value(const ReportRun& r, const std::string& key) {
+  if (r.labels.contains(key)) return r.labels[key].get<std::string>();
+  if (!r.config.contains(key))
+    throw std::invalid_argument(r.dir + ": no sweep axis or config key '" + key + "' to group by");
+  const Json& v = r.config[key];
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+// (env_steps, value) of the evaluations of `metric` in a run (rows where it is finite).
+std::vector<std::pair<double, double>> points(const ReportRun& r, const std::string& metric) {
+  std::vector<std::pair<double, double>> out;
+  bool has_column = false;
+  for (const Row& row : r.metrics) {
+    const auto it = row.find(metric);
+    if (it == row.end()) continue;
+    has_column = true;
+    const auto x = row.find("env_steps");
+    if (std::isfinite(it->second)) out.emplace_back(x == row.end() ? 0.0 : x->second, it->second);
+  }
+  if (!has_column)
+    throw std::invalid_argument(r.dir + "/metrics.csv: no column '" + metric + "'" +
+                                (r.metrics.empty() ? " (no rows yet)" : ""));
+  return out;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+std::string interval(const Interval& ci) {
+  return std::string("[").append(fmt(ci.low)).append(", ").append(fmt(ci.high)).append("]");
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string part; std::getline(in, part, ',');)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+// Tick values covering [lo, hi]: about n steps of 1, 2 or 5 times a power of ten.
+std::vector<double> ticks(double lo, double hi, int n) {
+  const double raw = (hi - lo) / n, mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
+  std::vector<double> out;
+  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step) out.push_back(t);
+  return out;
+}
+
+std::string tick_label(double v) {
+  char buf[32];
+  if (std::abs(v) >= 1e4)
+    std::snprintf(buf, sizeof buf, "%.0fk", v / 1000);
+  else
+    std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  nn::write_file_atomic(path.string(), [&](std::ostream& out) { out << text; });
+}
+
+}  // namespace
+
+std::vector<ReportRun> load_runs(std::span<const std::string> paths) {
+  std::vector<ReportRun> runs;
+  for (const std::string& p : paths) {
+    const fs::path path(p);
+    if (fs::exists(path / "sweep.json")) {
+      const Sweep sweep = open_sweep(p);
+      for (const SweepRun& r : sweep.runs) runs.push_back(read_run(path / "runs" / r.name, r.labels));
+    } else if (fs::exists(path / "metrics.csv") || fs::exists(path / "config.json")) {
+      runs.push_back(read_run(path, Json::object()));
+    } else if (fs::is_directory(path)) {
+      std::vector<fs::path> dirs;
+      for (const auto& e : fs::directory_iterator(path))
+        if (e.is_directory() && fs::exists(e.path() / "metrics.csv")) dirs.push_back(e.path());
+      if (dirs.empty()) throw std::invalid_argument(p + ": holds no run folders (no */metrics.csv)");
+      std::sort(dirs.begin(), dirs.end());
+      for (const fs::path& d : dirs) runs.push_back(read_run(d, Json::object()));
+    } else {
+      throw std::invalid_argument(p + ": not a sweep folder, run folder or folder of runs");
+    }
+  }
+  return runs;
+}
+
+std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs, const ReportOptions& options) {
+  std::vector<std::string> by = options.by;
+  if (by.empty() && !runs.empty()) {
+    for (const auto& [axis, label] : runs.front().labels.items())
+      if (axis != "seed") by.push_back(axis);
+    if (by.empty()) by.push_back("agent");
+  }
+  std::vector<ReportGroup> groups;
+  for (const ReportRun& r : runs) {
+    std::string name;
+    for (const std::string& key : by) name += (name.empty() ? "" : ", ") + key_value(r, key);
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const ReportGroup& x) { return x.name == name; });
+    if (g == groups.end()) g = groups.insert(groups.end(), ReportGroup{name, {}, {}, {}});
+    const auto pts = points(r, options.metric);
+    if (pts.empty()) continue;  // no evaluation yet: listed as unfinished, not averaged
+    g->runs.push_back(&r);
+    g->final_values.push_back(pts.back().second);
+    double sum = 0;
+    const size_t n = std::min(kLastN, pts.size());
+    for (size_t i = pts.size() - n; i < pts.size(); ++i) sum += pts[i].second;
+    g->last10.push_back(sum / double(n));
+  }
+  std::erase_if(groups, [](const ReportGroup& g) { return g.runs.empty(); });
+  return groups;
+}
+
+std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options) {
+  std::ostringstream md;
+  Rng rng(2020);  // fixed: the same runs give the same report
+  md << "`" << options.metric << "`: final = the last evaluation, last-10 = the mean of the last "
+     << kLastN << " evaluations; 95% percentile-bootstrap intervals of the mean over seeds ("
+     << options.resamples << " resamples).\n\n";
+  md << "| group | seeds | final | 95% CI | last-10 | 95% CI | per seed: final (seed) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  size_t fewest = SIZE_MAX;
+  for (const ReportGroup& g : groups) {
+    fewest = std::min(fewest, g.runs.size());
+    std::string per_seed;
+    for (size_t i = 0; i < g.runs.size(); ++i)
+      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" + g.runs[i]->config.value("seed", Json()).dump() + ")";
+    md << "| " << g.name << " | " << g.runs.size() << " | " << fmt(mean(g.final_values)) << " | "
+       << interval(bootstrap_mean(g.final_values, kLevel, options.resamples, rng)) << " | "
+       << fmt(mean(g.last10)) << " | " << interval(bootstrap_mean(g.last10, kLevel, options.resamples, rng))
+       << " | " << per_seed << " |\n";
+  }
+  std::vector<std::string> diff = options.diff;
+  if (diff.empty() && groups.size() == 2) diff = {groups[0].name, groups[1].name};
+  if (diff.size() == 2) {
+    const ReportGroup* ab[2] = {nullptr, nullptr};
+    for (int k = 0; k < 2; ++k)
+      for (const ReportGroup& g : groups)
+        if (g.name == diff[size_t(k)]) ab[k] = &g;
+    for (int k = 0; k < 2; ++k)
+      if (ab[k] == nullptr) throw std::invalid_argument("--diff: no group named '" + diff[size_t(k)] + "'");
+    md << "\nDifference " << diff[0] << " - " << diff[1] << " (each group's seeds resampled on their own): final "
+       << fmt(mean(ab[0]->final_values) - mean(ab[1]->final_values)) << " "
+       << interval(bootstrap_mean_difference(ab[0]->final_values, ab[1]->final_values, kLevel, options.resamples, rng))
+       << ", last-10 " << fmt(mean(ab[0]->last10) - mean(ab[1]->last10)) << " "
+       << interval(bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel, options.resamples, rng))
+       << ".\n";
+  }
+  std::string unfinished;
+  for (const ReportGroup& g : groups)
+    for (const ReportRun* r : g.runs) {
+      const int target = r->config.value("num_iterations", 0);
+      const int done = r->metrics.empty() || !r->metrics.back().count("iteration") ? 0 : int(r->metrics.back().at("iteration"));
+      if (done < target) unfinished += "\n- " + r->dir + ": " + std::to_string(done) + " of " + std::to_string(target) + " iterations";
+    }
+  if (!unfinished.empty()) md << "\nUnfinished runs (their last evaluation so far is counted):" << unfinished << "\n";
+  if (fewest < 10)
+    md << "\nWith " << fewest << " seeds a percentile-bootstrap interval is too narrow (it never "
+       << "reaches past the seeds' range; for normal seeds it covers about 0.75 of the time at 3 "
+       << "seeds, 0.90 at 10): read it as a spread, not as a test.\n";
+  return md.str();
+}
+
+std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptions& options) {
+  struct Curve {
+    std::vector<double> x, mean, low, high;
+  };
+  Rng rng(2020);
+  std::vector<Curve> curves;
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const ReportGroup& g : groups) {
+    std::vector<std::map<double, double>> per_run;
+    for (const ReportRun* r : g.runs) {
+      std::map<double, double> m;
+      for (const auto& [x, y] : points(*r, options.metric)) m[x] = y;
+      per_run.push_back(std::move(m));
+    }
+    Curve c;
+    for (const auto& [x, y] : per_run.front()) {
+      std::vector<double> ys;
+      for (const auto& m : per_run)
+        if (const auto it = m.find(x); it != m.end()) ys.push_back(it->second);
+      if (ys.size() != per_run.size()) continue;  // only x values every seed has
+      const Interval ci = bootstrap_mean(ys, kLevel, kCurveResamples, rng);
+      c.x.push_back(x), c.mean.push_back(mean(ys)), c.low.push_back(ci.low), c.high.push_back(ci.high);
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, ci.low), y1 = std::max(y1, ci.high);
+    }
+    curves.push_back(std::move(c));
+  }
+  if (!(x1 > x0)) x1 = x0 + 1;
+  if (!(y1 > y0)) y0 -= 1, y1 += 1;
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad, y1 += pad;
+  const double W = 760, H = 460, L = 70, R = 20, T = 40, B = 50;
+  auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
+  auto py = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
+  std::ostringstream s;
+  char buf[128];
+  auto pt = [&](double x, double y) {
+    std::snprintf(buf, sizeof buf, "%.1f,%.1f ", px(x), py(y));
+    return std::string(buf);
+  };
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">"
+    << escape(options.title.empty() ? options.metric + ": mean over seeds, 95% bootstrap band" : options.title)
+    << "</text>\n";
+  for (double t : ticks(x0, x1, 6)) {
+    std::snprintf(buf, sizeof buf, "%.1f", px(t));
+    s << "<line x1=\"" << buf << "\" x2=\"" << buf << "\" y1=\"" << T << "\" y2=\"" << H - B
+      << "\" stroke=\"#eee\"/>\n<text x=\"" << buf << "\" y=\"" << H - B + 16
+      << "\" text-anchor=\"middle\">" << tick_label(t) << "</text>\n";
+  }
+  for (double t : ticks(y0, y1, 6)) {
+    std::snprintf(buf, sizeof buf, "%.1f", py(t));
+    s << "<line x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << buf << "\" y2=\"" << buf
+      << "\" stroke=\"#eee\"/>\n<text x=\"" << L - 6 << "\" y=\"" << buf
+      << "\" text-anchor=\"end\" dominant-baseline=\"middle\">" << tick_label(t) << "</text>\n";
+  }
+  s << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
+    << "\" fill=\"none\" stroke=\"#333\"/>\n"
+    << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\">env steps</text>\n"
+    << "<text transform=\"translate(16," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << escape(options.metric) << "</text>\n";
+  for (size_t g = 0; g < curves.size(); ++g) {
+    const Curve& c = curves[g];
+    const char* color = kColors[g % std::size(kColors)];
+    std::string band, line;
+    for (size_t i = 0; i < c.x.size(); ++i) band += pt(c.x[i], c.high[i]), line += pt(c.x[i], c.mean[i]);
+    for (size_t i = c.x.size(); i-- > 0;) band += pt(c.x[i], c.low[i]);
+    s << "<polygon class=\"band\" points=\"" << band << "\" fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n"
+      << "<polyline class=\"mean\" points=\"" << line << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.8\"/>\n";
+    const double ly = T + 16 + 16 * double(g);
+    s << "<line x1=\"" << L + 10 << "\" x2=\"" << L + 30 << "\" y1=\"" << ly << "\" y2=\"" << ly
+      << "\" stroke=\"" << color << "\" stroke-width=\"3\"/>\n<text x=\"" << L + 36 << "\" y=\"" << ly
+      << "\" dominant-baseline=\"middle\">" << escape(groups[g].name) << " (" << groups[g].runs.size()
+      << " seeds)</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+int report_command(std::span<char*> args) {
+  std::vector<std::string> paths;
+  ReportOptions options;
+  std::string out;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    if (a == "--help") {
+      std::fputs(kUsage, stdout);
+      return kOk;
+    }
+    if (a.starts_with("--")) {
+      if (i + 1 >= args.size() || (a != "--metric" && a != "--by" && a != "--diff" && a != "--out" && a != "--title")) {
+        std::fprintf(stderr, "ocean report: unknown or incomplete flag '%s'\n%s", args[i], kUsage);
+        return kUsageError;
+      }
+      const std::string v = args[++i];
+      if (a == "--metric") options.metric = v;
+      if (a == "--by") options.by = split(v);
+      if (a == "--diff") options.diff = split(v);
+      if (a == "--out") out = v;
+      if (a == "--title") options.title = v;
+    } else {
+      paths.emplace_back(a);
+    }
+  }
+  if (paths.empty() || (!options.diff.empty() && options.diff.size() != 2)) {
+    std::fputs(kUsage, stderr);
+    return kUsageError;
+  }
+  try {
+    const std::vector<ReportRun> runs = load_runs(paths);
+    const std::vector<ReportGroup> groups = group_runs(runs, options);
+    if (groups.empty()) throw std::invalid_argument("no run has an evaluation of '" + options.metric + "' yet");
+    const std::string md = report_markdown(groups, options);
+    if (out.empty()) {  // beside the first path
+      fs::path first = fs::path(paths.front()).lexically_normal();
+      if (first.filename().empty()) first = first.parent_path();
+      out = first.has_parent_path() ? first.parent_path().string() : ".";
+    }
+    const fs::path base = fs::path(out) / options.metric;
+    fs::create_directories(out);
+    write_text(base.string() + ".md", md);
+    write_text(base.string() + ".svg", report_svg(groups, options));
+    std::string wrote = base.string() + ".md, " + base.string() + ".svg";
+    if (std::system("command -v rsvg-convert >/dev/null 2>&1") == 0) {
+      const std::string png = base.string() + ".png";
+      const std::string cmd = "rsvg-convert -o '" + png + ".tmp' '" + base.string() + ".svg' && mv '" + png + ".tmp' '" + png + "'";
+      if (std::system(cmd.c_str()) == 0) wrote += ", " + png;
+    }
+    std::fputs(md.c_str(), stdout);
+    std::fprintf(stderr, "ocean report: wrote %s\n", wrote.c_str());
+    return kOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ocean report: %s\n", e.what());
+    return kRunError;
+  }
+}
+
+}  // namespace ocean::bench

@@ -1,0 +1,55 @@
+#pragma once
+// `ocean report`: tables and learning curves of runs, grouped by sweep axes or config keys. Per
+// group: the number of seeds, the mean final value and the mean of the last 10 evaluations,
+// each with a 95% percentile-bootstrap interval over seeds, and the per-seed values; the
+// difference between two groups with its interval; an SVG of the mean curves with interval
+// bands (and a PNG when rsvg-convert is on PATH). Reads run folders, never writes into them.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bench/metrics.h"
+
+namespace ocean::bench {
+
+/// One run as the report sees it.
+struct ReportRun {
+  std::string dir;
+  nlohmann::json labels = nlohmann::json::object();  // sweep axis -> label (empty: no sweep)
+  nlohmann::json config;                             // its config.json
+  std::vector<Row> metrics;                          // its metrics.csv
+};
+
+/// The runs of each path: a sweep folder (sweep.json), a run folder (metrics.csv), or a folder
+/// whose sub-folders are run folders. Throws std::invalid_argument naming a path that is none.
+std::vector<ReportRun> load_runs(std::span<const std::string> paths);
+
+struct ReportOptions {
+  std::string metric = "test_return";  // the column reported
+  std::vector<std::string> by;         // group keys (empty: the sweep axes but seed, else agent)
+  std::vector<std::string> diff;       // two group names: their difference (default: the only two)
+  std::string title;                   // the plot's title (default: the metric)
+  int resamples = 10000;               // bootstrap resamples of the tables (curves use 2000)
+};
+
+/// A group of runs (its seeds).
+struct ReportGroup {
+  std::string name;
+  std::vector<const ReportRun*> runs;
+  std::vector<double> final_values, last10;  // per run: the last evaluation, the last 10's mean
+};
+
+/// The runs grouped by `options.by` (in order of first appearance).
+std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs, const ReportOptions& options);
+/// The Markdown report (tables, difference, unfinished runs).
+std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options);
+/// The SVG plot: per group the mean over seeds against env_steps, with a 95% bootstrap band.
+std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptions& options);
+
+/// `ocean report PATH... [--metric M] [--by k1,k2] [--diff A,B] [--out DIR] [--title T]`.
+int report_command(std::span<char*> args);
+
+}  // namespace ocean::bench

@@ -1,0 +1,102 @@
+// `ocean report` on synthetic run folders: grouping, the table's numbers, the difference, the
+// SVG's curves, and errors naming the file.
+#include "bench/report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace ocean::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run folder: config.json (agent, seed, num_iterations) and metrics.csv with `returns`.
+void write_run(const fs::path& dir, const std::string& agent, int seed, const std::vector<double>& returns,
+               int num_iterations) {
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.json") << nlohmann::json{
+      {"agent", agent}, {"seed", seed}, {"num_iterations", num_iterations}, {"task", "t"}}.dump();
+  std::ofstream csv(dir / "metrics.csv");
+  csv << "env_steps,iteration,test_return\n";
+  for (size_t i = 0; i < returns.size(); ++i) csv << 100 * (i + 1) << "," << i + 1 << "," << returns[i] << "\n";
+}
+
+fs::path runs_folder() {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_test";
+  fs::remove_all(root);
+  // Two agents, three seeds each; twelve evaluations; pearl's last value is 10 + seed,
+  // ocean's 20 + seed; the last 10 of ocean's average 15 + seed.
+  for (int seed = 0; seed < 3; ++seed) {
+    std::vector<double> p(12, 0.0), o(12, 0.0);
+    p.back() = 10 + seed;
+    for (int i = 2; i < 12; ++i) o[size_t(i)] = 15 + seed + (i == 11 ? 5 : i == 10 ? -5 : 0);
+    write_run(root / "runs" / ("pearl-s" + std::to_string(seed)), "pearl", seed, p, 12);
+    write_run(root / "runs" / ("ocean-s" + std::to_string(seed)), "ocean", seed, o, 12);
+  }
+  return root;
+}
+
+TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
+  const fs::path root = runs_folder();
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ASSERT_EQ(runs.size(), 6u);
+  ReportOptions options;
+  options.by = {"agent"};
+  options.resamples = 2000;
+  const std::vector<ReportGroup> groups = group_runs(runs, options);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].name, "ocean");  // folders are read in name order
+  EXPECT_EQ(groups[0].final_values, (std::vector<double>{20, 21, 22}));
+  EXPECT_EQ(groups[0].last10, (std::vector<double>{15, 16, 17}));
+  EXPECT_EQ(groups[1].last10, (std::vector<double>{1, 1.1, 1.2}));
+  const std::string md = report_markdown(groups, options);
+  EXPECT_NE(md.find("| ocean | 3 | 21.00 | ["), std::string::npos) << md;
+  EXPECT_NE(md.find("| pearl | 3 | 11.00 | ["), std::string::npos) << md;
+  EXPECT_NE(md.find("20.00 (0), 21.00 (1), 22.00 (2)"), std::string::npos) << md;
+  EXPECT_NE(md.find("Difference ocean - pearl"), std::string::npos) << md;
+  EXPECT_NE(md.find("final 10.00 ["), std::string::npos) << md;  // 21 - 11
+  EXPECT_EQ(md.find("Unfinished"), std::string::npos) << md;
+
+  const std::string svg = report_svg(groups, options);
+  size_t curves = 0;
+  for (size_t at = svg.find("class=\"mean\""); at != std::string::npos; at = svg.find("class=\"mean\"", at + 1)) ++curves;
+  EXPECT_EQ(curves, 2u);
+  EXPECT_NE(svg.find("ocean (3 seeds)"), std::string::npos);
+}
+
+TEST(Report, UnfinishedRunsAreNamed) {
+  const fs::path root = runs_folder();
+  write_run(root / "runs" / "pearl-s9", "pearl", 9, {1, 2, 3}, 12);
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ReportOptions options;
+  options.resamples = 200;
+  const std::string md = report_markdown(group_runs(runs, options), options);
+  EXPECT_NE(md.find("pearl-s9: 3 of 12 iterations"), std::string::npos) << md;
+  EXPECT_NE(md.find("| pearl | 4 |"), std::string::npos) << md;
+}
+
+TEST(Report, AMissingMetricOrPathIsAnErrorNamingIt) {
+  const fs::path root = runs_folder();
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ReportOptions options;
+  options.metric = "test_retrun";
+  try {
+    group_runs(runs, options);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("metrics.csv: no column 'test_retrun'"), std::string::npos) << e.what();
+  }
+  options.metric = "test_return";
+  options.by = {"colour"};
+  EXPECT_THROW(group_runs(runs, options), std::invalid_argument);
+  const std::vector<std::string> nothing = {(root / "nothing").string()};
+  EXPECT_THROW(load_runs(nothing), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ocean::bench

@@ -1,0 +1,706 @@
+#include "bench/sweep.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "agents/nn/serialize.h"
+#include "bench/config.h"
+#include "bench/metrics.h"
+#include "bench/trainer.h"
+
+namespace ocean::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+constexpr int kOk = 0, kRunError = 1, kUsageError = 2, kInterrupted = 130;
+
+const char* const kUsage =
+    "usage: ocean sweep SPEC.json [--backend local|slurm] [--jobs N] [--dir SWEEP_DIR]\n"
+    "       ocean sweep status SWEEP_DIR      per run: pending, running, done, failed\n"
+    "       ocean sweep resubmit SWEEP_DIR    submit the unfinished runs to Slurm again\n"
+    "       ocean sweep run RUN_DIR           one run: skip if done, resume if killed, else train\n";
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  nn::write_file_atomic(path.string(), [&](std::ostream& out) { out << text; });
+}
+
+// A label usable in a folder name: [A-Za-z0-9.+-], anything else becomes '-'.
+std::string sanitize(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-') ? c : '-';
+  return out;
+}
+
+// The label of an axis value given as a plain JSON value: a string as it is, else its JSON.
+std::string label_of(const Json& v) { return sanitize(v.is_string() ? v.get<std::string>() : v.dump()); }
+
+// One axis: its name and its (label, config keys) values.
+struct Axis {
+  std::string name;
+  std::vector<std::pair<std::string, Json>> values;
+};
+
+Axis parse_axis(const std::string& spec, const std::string& name, const Json& v) {
+  Axis axis{name, {}};
+  if (v.is_array()) {
+    for (const Json& x : v) axis.values.emplace_back(label_of(x), Json{{name, x}});
+  } else if (v.is_object()) {
+    for (const auto& [label, keys] : v.items()) {
+      if (!keys.is_object())
+        throw std::invalid_argument(spec + ": axis '" + name + "' variant '" + label +
+                                    "' must be an object of config keys");
+      axis.values.emplace_back(sanitize(label), keys);
+    }
+  } else {
+    throw std::invalid_argument(spec + ": axis '" + name +
+                                "' must be a list of values or an object of named variants");
+  }
+  if (axis.values.empty()) throw std::invalid_argument(spec + ": axis '" + name + "' is empty");
+  std::set<std::string> seen;
+  for (const auto& [label, keys] : axis.values)
+    if (!seen.insert(label).second)
+      throw std::invalid_argument(spec + ": axis '" + name + "' has the label '" + label +
+                                  "' twice");
+  return axis;
+}
+
+Json sweep_json(const Sweep& s) {
+  Json runs = Json::array();
+  for (const SweepRun& r : s.runs)
+    runs.push_back({{"name", r.name}, {"labels", r.labels}, {"config", r.config}});
+  return {{"name", s.name},
+          {"axes", s.axes},
+          {"runs", runs},
+          {"slurm", {{"time", s.slurm.time}, {"mem", s.slurm.mem}, {"partition", s.slurm.partition}}}};
+}
+
+fs::path run_dir(const Sweep& s, const SweepRun& r) { return fs::path(s.dir) / "runs" / r.name; }
+
+// The last non-empty line of a file ("" when there is none).
+std::string last_line(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    const size_t cr = line.find_last_of('\r');
+    if (cr != std::string::npos) line = line.substr(cr + 1);
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Iterations done (from metrics.csv) and the target (from config.json) of a run folder.
+std::pair<int, int> progress_of(const fs::path& dir) {
+  int target = 0, done = 0;
+  std::ifstream in(dir / "config.json");
+  if (in) target = Json::parse(in).value("num_iterations", 0);
+  if (fs::exists(dir / "metrics.csv")) {
+    const std::vector<Row> rows = read_metrics_csv((dir / "metrics.csv").string());
+    if (!rows.empty() && rows.back().count("iteration")) done = int(rows.back().at("iteration"));
+  }
+  return {done, target};
+}
+
+bool is_done(const fs::path& dir) {
+  const auto [done, target] = progress_of(dir);
+  return fs::exists(dir / "metrics.csv") ? done >= target : target == 0 && fs::exists(dir / "checkpoint.bin");
+}
+
+// Runs a shell command, returning (exit status, what it printed on stdout).
+std::pair<int, std::string> shell(const std::string& command) {
+  std::string out;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {-1, out};
+  char buffer[4096];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool on_path(const std::string& program) {
+  return shell("command -v " + program + " >/dev/null 2>&1").first == 0;
+}
+
+// The ocean binary the backends run: $OCEAN if set, else this program.
+std::string ocean_binary() {
+  if (const char* env = std::getenv("OCEAN"); env != nullptr && *env != '\0') return env;
+  return fs::read_symlink("/proc/self/exe").string();
+}
+
+std::string duration(double seconds) {
+  const long s = long(seconds + 0.5);
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  return buf;
+}
+
+// ---- local backend ----
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+// Starts `ocean sweep run DIR` in its own process group (so a Ctrl-C reaches only the sweep,
+// which then stops its runs itself), output appended to the run's stdout.log / stderr.log.
+pid_t spawn_run(const std::string& binary, const fs::path& dir) {
+  fs::remove(dir / "exit_code");
+  const std::string out = (dir / "stdout.log").string(), err = (dir / "stderr.log").string();
+  const std::string run = dir.string();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    setpgid(0, 0);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (o < 0 || e < 0) _exit(127);
+    dup2(o, 1);
+    dup2(e, 2);
+    execl(binary.c_str(), binary.c_str(), "sweep", "run", run.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  write_text(dir / "pid", std::to_string(pid) + "\n");
+  return pid;
+}
+
+std::string exit_text(int status) {
+  if (WIFEXITED(status)) return std::to_string(WEXITSTATUS(status));
+  return "signal " + std::to_string(WTERMSIG(status));
+}
+
+int run_local(const Sweep& sweep, int jobs, std::ostream& progress) {
+  const std::string binary = ocean_binary();
+  std::vector<size_t> todo;
+  size_t done = 0;
+  for (size_t i = 0; i < sweep.runs.size(); ++i) {
+    if (is_done(run_dir(sweep, sweep.runs[i])))
+      ++done;
+    else
+      todo.push_back(i);
+  }
+  const size_t skipped = done;
+  std::map<pid_t, size_t> running;
+  size_t next = 0, failed = 0, finished_here = 0;
+  double finished_seconds = 0;
+  std::map<pid_t, std::chrono::steady_clock::time_point> started;
+  auto line = [&] {
+    std::string eta = "?";
+    if (finished_here > 0) {
+      const double per_run = finished_seconds / double(finished_here);
+      const size_t left = todo.size() - next + running.size();
+      eta = duration(per_run * double((left + size_t(jobs) - 1) / size_t(jobs)));
+    } else if (todo.size() == next && running.empty()) {
+      eta = "0m00s";
+    }
+    progress << "sweep " << sweep.name << ": " << done << "/" << sweep.runs.size() << " done, "
+             << running.size() << " running, " << failed << " failed, ETA " << eta << std::endl;
+  };
+  if (skipped > 0) progress << "sweep " << sweep.name << ": " << skipped << " runs already done\n";
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;  // no SA_RESTART: waitpid returns on Ctrl-C
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  g_stop = 0;
+  line();
+  while (!g_stop && (next < todo.size() || !running.empty())) {
+    while (!g_stop && running.size() < size_t(jobs) && next < todo.size()) {
+      const size_t i = todo[next++];
+      const pid_t pid = spawn_run(binary, run_dir(sweep, sweep.runs[i]));
+      running[pid] = i;
+      started[pid] = std::chrono::steady_clock::now();
+      line();
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) continue;  // EINTR: the loop condition sees g_stop
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const SweepRun& run = sweep.runs[it->second];
+    const fs::path dir = run_dir(sweep, run);
+    fs::remove(dir / "pid");
+    write_text(dir / "exit_code", exit_text(status) + "\n");
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      ++done;
+      ++finished_here;
+      finished_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
+    } else {
+      ++failed;
+      progress << "sweep " << sweep.name << ": run " << run.name << " failed (exit "
+               << exit_text(status) << "): " << last_line(dir / "stderr.log") << std::endl;
+    }
+    running.erase(it);
+    line();
+  }
+  if (g_stop) {
+    for (const auto& [pid, i] : running) kill(pid, SIGTERM);
+    for (const auto& [pid, i] : running) {
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      fs::remove(run_dir(sweep, sweep.runs[i]) / "pid");
+      write_text(run_dir(sweep, sweep.runs[i]) / "exit_code", "interrupted\n");
+    }
+    progress << "sweep " << sweep.name << ": stopped; " << done << "/" << sweep.runs.size()
+             << " done, the others continue from their checkpoints when the sweep is started "
+                "again"
+             << std::endl;
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  if (g_stop) return kInterrupted;
+  return failed == 0 ? kOk : kRunError;
+}
+
+// ---- Slurm backend ----
+
+// Submits array tasks `indices` of the sweep's script; records and returns the job id.
+std::string submit(const Sweep& sweep, const std::vector<size_t>& indices) {
+  std::string list;
+  for (size_t i : indices) list.append(list.empty() ? "" : ",").append(std::to_string(i));
+  for (size_t i : indices) fs::remove(run_dir(sweep, sweep.runs[i]) / "exit_code");
+  const auto [rc, out] = shell("cd " + quote(sweep.dir) + " && OCEAN=" + quote(ocean_binary()) +
+                               " sbatch --parsable --array=" + list + " sweep.sbatch 2>&1");
+  const std::string trimmed = out.substr(0, out.find_last_not_of("\n") + 1);
+  if (rc != 0) throw std::runtime_error("sbatch failed: " + trimmed);
+  const std::string id = trimmed.substr(0, trimmed.find(';'));
+  if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
+    throw std::runtime_error("sbatch printed no job id: " + trimmed);
+  const fs::path jobs = fs::path(sweep.dir) / "slurm_jobs.txt";
+  write_text(jobs, read_text(jobs) + id + " " + list + "\n");
+  return id;
+}
+
+// Array task id ("JOB_INDEX") -> Slurm state, from squeue (and sacct when accounting is on).
+std::map<std::string, std::string> queue_states(const Sweep& sweep, std::map<std::string, std::string>* finished) {
+  std::map<std::string, std::string> states;
+  std::string ids;
+  std::ifstream in(fs::path(sweep.dir) / "slurm_jobs.txt");
+  for (std::string id, list; in >> id >> list;) ids += (ids.empty() ? "" : ",") + id;
+  if (ids.empty()) return states;
+  if (on_path("squeue")) {
+    std::istringstream lines(shell("squeue -h -r -j " + ids + " -o '%i %T' 2>/dev/null").second);
+    for (std::string task, state; lines >> task >> state;) states[task] = state;
+  }
+  if (finished != nullptr && on_path("sacct")) {
+    const auto [rc, out] = shell("sacct -n -P -X -j " + ids + " -o JobID,State 2>/dev/null");
+    if (rc == 0) {
+      std::istringstream lines(out);
+      for (std::string l; std::getline(lines, l);) {
+        const size_t bar = l.find('|');
+        if (bar != std::string::npos) (*finished)[l.substr(0, bar)] = l.substr(bar + 1);
+      }
+    }
+  }
+  return states;
+}
+
+// Runs neither done nor pending nor running: what resubmit and a second `ocean sweep` submit.
+std::vector<size_t> unfinished(const Sweep& sweep) {
+  std::vector<size_t> out;
+  const std::vector<RunStatus> status = sweep_status(sweep);
+  for (size_t i = 0; i < status.size(); ++i)
+    if (status[i].state != RunStatus::State::kDone && !status[i].active)
+      out.push_back(i);
+  return out;
+}
+
+int submit_unfinished(const Sweep& sweep) {
+  const std::vector<size_t> todo = unfinished(sweep);
+  if (todo.empty()) {
+    std::printf("sweep %s: nothing to submit (every run is done or queued)\n", sweep.name.c_str());
+    return kOk;
+  }
+  const std::string id = submit(sweep, todo);
+  std::printf("sweep %s: submitted job %s (%zu of %zu runs); see `ocean sweep status %s`\n",
+              sweep.name.c_str(), id.c_str(), todo.size(), sweep.runs.size(), sweep.dir.c_str());
+  return kOk;
+}
+
+int print_status(const Sweep& sweep) {
+  const std::vector<RunStatus> status = sweep_status(sweep);
+  size_t width = 3;
+  for (const SweepRun& r : sweep.runs) width = std::max(width, r.name.size());
+  std::map<std::string, int> counts;
+  std::printf("%-*s  %-8s  %-9s  %s\n", int(width), "run", "state", "iteration", "note");
+  for (size_t i = 0; i < status.size(); ++i) {
+    const RunStatus& s = status[i];
+    const std::string it = std::to_string(s.iterations) + "/" + std::to_string(s.num_iterations);
+    std::printf("%-*s  %-8s  %-9s  %s\n", int(width), sweep.runs[i].name.c_str(),
+                state_name(s.state), it.c_str(), s.note.c_str());
+    ++counts[state_name(s.state)];
+  }
+  std::printf("sweep %s: %d done, %d running, %d pending, %d failed (of %zu)\n", sweep.name.c_str(),
+              counts["done"], counts["running"], counts["pending"], counts["failed"],
+              sweep.runs.size());
+  return kOk;
+}
+
+// `ocean sweep run RUN_DIR`: skip a finished run, resume one with a checkpoint, else start it
+// from its config.json.
+int run_one(const std::string& dir) {
+  if (!fs::exists(fs::path(dir) / "config.json"))
+    throw std::invalid_argument(dir + ": no config.json (not a run folder of a sweep)");
+  if (is_done(dir)) {
+    std::printf("%s: already done\n", dir.c_str());
+    return kOk;
+  }
+  if (fs::exists(fs::path(dir) / "checkpoint.bin")) {
+    std::unique_ptr<Trainer> t = Trainer::resume(dir);
+    std::cerr << dir << ": resuming at iteration " << t->iteration() << std::endl;
+    t->run(std::cerr);
+  } else {
+    Config c = load_config((fs::path(dir) / "config.json").string());
+    c.run_dir = dir;
+    validate(c);
+    Trainer t(c);
+    t.run(std::cerr);
+  }
+  const auto [done, target] = progress_of(dir);
+  std::printf("%s: done, %d of %d iterations\n", dir.c_str(), done, target);
+  return kOk;
+}
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ocean sweep: %s\n", e.what());
+    return kRunError;
+  }
+}
+
+}  // namespace
+
+const char* state_name(RunStatus::State state) {
+  switch (state) {
+    case RunStatus::State::kPending: return "pending";
+    case RunStatus::State::kRunning: return "running";
+    case RunStatus::State::kDone: return "done";
+    case RunStatus::State::kFailed: return "failed";
+  }
+  return "?";
+}
+
+Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open sweep spec");
+  OrderedJson spec;
+  try {
+    spec = OrderedJson::parse(in);
+  } catch (const OrderedJson::parse_error& e) {
+    throw std::invalid_argument(path + ": invalid JSON: " + e.what());
+  }
+  if (!spec.is_object()) throw std::invalid_argument(path + ": a sweep spec is a JSON object");
+  const std::set<std::string> known = {"preset", "dir", "name", "overrides", "axes", "runs", "slurm"};
+  for (const auto& [key, v] : spec.items())
+    if (!known.count(key))
+      throw std::invalid_argument(path + ": unknown sweep key '" + key +
+                                  "' (known: preset, dir, name, overrides, axes, runs, slurm)");
+  const fs::path here = fs::path(path).parent_path();
+  for (const char* key : {"preset", "dir"})
+    if (!spec.contains(key) || !spec[key].is_string())
+      throw std::invalid_argument(path + ": '" + key + "' must name a " +
+                                  (std::string(key) == "dir" ? "folder" : "config file"));
+  Sweep sweep;
+  sweep.dir = dir_override.empty() ? (here / spec["dir"].get<std::string>()).lexically_normal().string()
+                                   : dir_override;
+  sweep.name = spec.value("name", fs::path(sweep.dir).filename().string());
+  if (spec.contains("slurm")) {
+    for (const auto& [key, v] : spec["slurm"].items()) {
+      std::string* field = key == "time" ? &sweep.slurm.time
+                           : key == "mem" ? &sweep.slurm.mem
+                           : key == "partition" ? &sweep.slurm.partition
+                                                : nullptr;
+      if (field == nullptr)
+        throw std::invalid_argument(path + ": unknown slurm key '" + key + "' (known: time, mem, partition)");
+      if (!v.is_string()) throw std::invalid_argument(path + ": slurm key '" + key + "' must be a string");
+      *field = v.get<std::string>();
+    }
+  }
+  const Json overrides = spec.contains("overrides") ? Json::parse(spec["overrides"].dump()) : Json::object();
+  if (!overrides.is_object()) throw std::invalid_argument(path + ": 'overrides' must be an object of config keys");
+  Config base = load_config((here / spec["preset"].get<std::string>()).string());
+  try {
+    apply_json(base, overrides);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": overrides: " + e.what());
+  }
+
+  std::vector<Axis> axes;
+  if (spec.contains("axes")) {
+    if (!spec["axes"].is_object()) throw std::invalid_argument(path + ": 'axes' must be an object");
+    for (const auto& [name, v] : spec["axes"].items()) {
+      axes.push_back(parse_axis(path, name, Json::parse(v.dump())));
+      sweep.axes.push_back(name);
+    }
+  }
+  // Every point of the product, as one value index per axis, the first axis outermost.
+  std::vector<std::vector<size_t>> points(1);
+  for (const Axis& axis : axes) {
+    std::vector<std::vector<size_t>> longer;
+    for (const auto& p : points)
+      for (size_t v = 0; v < axis.values.size(); ++v) {
+        longer.push_back(p);
+        longer.back().push_back(v);
+      }
+    points = std::move(longer);
+  }
+  if (spec.contains("runs")) {  // an explicit list of points, by label
+    if (!spec["runs"].is_array() || spec["runs"].empty())
+      throw std::invalid_argument(path + ": 'runs' must be a non-empty list of {axis: label}");
+    std::vector<std::vector<size_t>> picked;
+    for (const auto& point : spec["runs"]) {
+      if (!point.is_object() || point.size() != axes.size())
+        throw std::invalid_argument(path + ": each entry of 'runs' names a label of every axis: " + point.dump());
+      std::vector<size_t> p;
+      for (const Axis& axis : axes) {
+        if (!point.contains(axis.name))
+          throw std::invalid_argument(path + ": an entry of 'runs' lacks axis '" + axis.name + "': " + point.dump());
+        const std::string label = label_of(Json::parse(point[axis.name].dump()));
+        size_t v = 0;
+        while (v < axis.values.size() && axis.values[v].first != label) ++v;
+        if (v == axis.values.size())
+          throw std::invalid_argument(path + ": axis '" + axis.name + "' has no value '" + label + "'");
+        p.push_back(v);
+      }
+      picked.push_back(p);
+    }
+    points = std::move(picked);
+  }
+  std::set<std::string> names;
+  for (const auto& p : points) {
+    SweepRun run;
+    Config c = base;
+    for (size_t a = 0; a < axes.size(); ++a) {
+      const auto& [label, keys] = axes[a].values[p[a]];
+      run.name += (run.name.empty() ? "" : "_") + axes[a].name + "-" + label;
+      run.labels[axes[a].name] = label;
+      try {
+        apply_json(c, keys);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(path + ": axis '" + axes[a].name + "' value '" + label + "': " + e.what());
+      }
+    }
+    if (run.name.empty()) run.name = "run";
+    if (!names.insert(run.name).second)
+      throw std::invalid_argument(path + ": two runs are named '" + run.name + "'");
+    c.run_dir = "runs/" + run.name;
+    try {
+      validate(c);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(path + ": run " + run.name + ": " + e.what());
+    }
+    run.config = to_json(c);
+    sweep.runs.push_back(std::move(run));
+  }
+  return sweep;
+}
+
+Sweep open_sweep(const std::string& dir) {
+  const fs::path file = fs::path(dir) / "sweep.json";
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(dir + ": not a sweep folder (no sweep.json)");
+  Json j;
+  try {
+    j = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw std::invalid_argument(file.string() + ": invalid JSON: " + e.what());
+  }
+  Sweep s;
+  s.dir = dir;
+  try {
+    s.name = j.at("name").get<std::string>();
+    s.axes = j.at("axes").get<std::vector<std::string>>();
+    for (const Json& r : j.at("runs"))
+      s.runs.push_back({r.at("name").get<std::string>(), r.at("labels"), r.at("config")});
+    s.slurm.time = j.at("slurm").at("time").get<std::string>();
+    s.slurm.mem = j.at("slurm").at("mem").get<std::string>();
+    s.slurm.partition = j.at("slurm").at("partition").get<std::string>();
+  } catch (const Json::exception& e) {
+    throw std::invalid_argument(file.string() + ": not a sweep file: " + e.what());
+  }
+  return s;
+}
+
+void prepare_sweep(const Sweep& sweep) {
+  const fs::path file = fs::path(sweep.dir) / "sweep.json";
+  const Json j = sweep_json(sweep);
+  if (fs::exists(file)) {
+    const Sweep old = open_sweep(sweep.dir);
+    if (sweep_json(old)["runs"] != j["runs"])
+      throw std::invalid_argument(sweep.dir + " holds a different sweep (its sweep.json has other runs or configs); use another --dir");
+  }
+  fs::create_directories(fs::path(sweep.dir) / "slurm");
+  write_text(file, j.dump(2) + "\n");
+  for (const SweepRun& r : sweep.runs) {
+    const fs::path dir = run_dir(sweep, r);
+    fs::create_directories(dir);
+    if (fs::exists(dir / "config.json")) {  // a run folder of this sweep, or an error
+      Json have = Json::parse(read_text(dir / "config.json")), want = r.config;
+      have.erase("run_dir"), want.erase("run_dir");
+      if (have != want)
+        throw std::invalid_argument((dir / "config.json").string() +
+                                    " differs from the sweep's config of run " + r.name);
+    } else {
+      write_text(dir / "config.json", r.config.dump(2) + "\n");
+    }
+  }
+  write_text(fs::path(sweep.dir) / "sweep.sbatch", slurm_script(sweep));
+}
+
+std::vector<RunStatus> sweep_status(const Sweep& sweep) {
+  std::map<std::string, std::string> finished;
+  const std::map<std::string, std::string> queue = queue_states(sweep, &finished);
+  std::vector<RunStatus> out;
+  for (size_t i = 0; i < sweep.runs.size(); ++i) {
+    const fs::path dir = run_dir(sweep, sweep.runs[i]);
+    RunStatus s;
+    std::tie(s.iterations, s.num_iterations) = progress_of(dir);
+    for (const auto& [task, state] : queue) {
+      if (task.substr(task.find('_') + 1) != std::to_string(i)) continue;
+      s.note = "job " + task;
+      s.active = true;
+      s.state = state == "PENDING" ? RunStatus::State::kPending : RunStatus::State::kRunning;
+    }
+    if (is_done(dir)) {
+      s.state = RunStatus::State::kDone;
+      s.note.clear();
+    } else if (s.note.empty()) {
+      std::ifstream pid_file(dir / "pid");
+      pid_t pid = 0;
+      if (pid_file >> pid && pid > 0 && kill(pid, 0) == 0) {
+        s.state = RunStatus::State::kRunning;
+        s.active = true;
+        s.note = "pid " + std::to_string(pid);
+      } else if (fs::exists(dir / "stderr.log")) {
+        std::ifstream code(dir / "exit_code");
+        std::string status;
+        std::getline(code, status);
+        if (status == "interrupted") {  // a local sweep stopped by Ctrl-C: resumes next time
+          s.note = "interrupted; continues from its checkpoint";
+          out.push_back(s);
+          continue;
+        }
+        s.state = RunStatus::State::kFailed;
+        s.note = status.empty() ? "killed" : "exit " + status;
+        for (const auto& [task, state] : finished)
+          if (task.substr(task.find('_') + 1) == std::to_string(i)) s.note += ", slurm " + state;
+        s.note += ": " + last_line(dir / "stderr.log");
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string slurm_script(const Sweep& sweep) {
+  int threads = 1;
+  for (const SweepRun& r : sweep.runs) threads = std::max(threads, r.config.value("threads", 1));
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# Sweep " << sweep.name << ": array task i runs runs[i] with `ocean sweep run`, which skips a\n"
+    << "# finished run and resumes a killed one from its checkpoint. Written by `ocean sweep SPEC\n"
+    << "# --backend slurm`, which submits it from this folder; by hand (e.g. on a cluster):\n"
+    << "#   cd THIS_FOLDER && OCEAN=path/to/ocean sbatch --array=0-" << sweep.runs.size() - 1
+    << " sweep.sbatch\n"
+    << "# OCEAN names the ocean binary (default: ocean on PATH). Each run's output goes to\n"
+    << "# runs/NAME/stdout.log and stderr.log, Slurm's own messages to slurm/JOB_TASK.out.\n"
+    << "#SBATCH --job-name=" << sweep.name << "\n"
+    << "#SBATCH --cpus-per-task=" << threads << "\n"
+    << "#SBATCH --time=" << sweep.slurm.time << "\n"
+    << "#SBATCH --mem=" << sweep.slurm.mem << "\n"
+    << "#SBATCH --output=slurm/%A_%a.out\n";
+  if (!sweep.slurm.partition.empty()) s << "#SBATCH --partition=" << sweep.slurm.partition << "\n";
+  s << "runs=(";
+  for (const SweepRun& r : sweep.runs) s << "\n  " << r.name;
+  s << "\n)\n"
+    << "run=runs/${runs[$SLURM_ARRAY_TASK_ID]}\n"
+    << "rm -f \"$run/exit_code\"\n"
+    << "\"${OCEAN:-ocean}\" sweep run \"$run\" >>\"$run/stdout.log\" 2>>\"$run/stderr.log\"\n"
+    << "rc=$?\n"
+    << "echo \"$rc\" >\"$run/exit_code\"\n"
+    << "exit \"$rc\"\n";
+  return s.str();
+}
+
+int sweep_command(std::span<char*> args) {
+  if (args.empty() || std::string_view(args[0]) == "--help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? kUsageError : kOk;
+  }
+  const std::string_view what = args[0];
+  if (what == "status" || what == "resubmit" || what == "run") {
+    if (args.size() != 2) {
+      std::fputs(kUsage, stderr);
+      return kUsageError;
+    }
+    const std::string dir = args[1];
+    if (what == "run") return guarded([&] { return run_one(dir); });
+    if (what == "status") return guarded([&] { return print_status(open_sweep(dir)); });
+    return guarded([&] { return submit_unfinished(open_sweep(dir)); });
+  }
+  std::string backend = "local", dir;
+  int jobs = 1;
+  for (size_t i = 1; i < args.size(); ++i) {
+    const std::string_view flag = args[i];
+    if (i + 1 >= args.size() || (flag != "--backend" && flag != "--jobs" && flag != "--dir")) {
+      std::fprintf(stderr, "ocean sweep: unknown or incomplete flag '%s'\n%s", args[i], kUsage);
+      return kUsageError;
+    }
+    const std::string value = args[++i];
+    if (flag == "--backend") backend = value;
+    if (flag == "--dir") dir = value;
+    if (flag == "--jobs") jobs = std::atoi(value.c_str());
+  }
+  if ((backend != "local" && backend != "slurm") || jobs < 1) {
+    std::fprintf(stderr, "ocean sweep: --backend is local or slurm, --jobs a positive number\n");
+    return kUsageError;
+  }
+  return guarded([&] {
+    const Sweep sweep = load_sweep_spec(args[0], dir);
+    prepare_sweep(sweep);
+    std::fprintf(stderr, "sweep %s: %zu runs in %s\n", sweep.name.c_str(), sweep.runs.size(),
+                 sweep.dir.c_str());
+    if (backend == "slurm") return submit_unfinished(sweep);
+    return run_local(sweep, jobs, std::cerr);
+  });
+}
+
+}  // namespace ocean::bench

@@ -1,0 +1,195 @@
+// Sweep specs (expansion, names, errors), the sweep folder, the Slurm script, and the local
+// backend end to end with the built `ocean` (OCEAN_BINARY): a sweep interrupted by SIGINT and
+// started again ends with metrics equal to an uninterrupted one.
+#include "bench/sweep.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "bench/metrics.h"
+
+namespace ocean::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("ocean_sweep_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A spec file in `dir` over the tiny preset, with `body` (JSON members) after preset and dir.
+fs::path write_spec(const fs::path& dir, const std::string& body) {
+  const fs::path spec = dir / "spec.json";
+  std::ofstream(spec) << R"({"preset": ")" << OCEAN_PRESETS_DIR << R"(/tiny-point-robot.json", "dir": "sweep")"
+                      << (body.empty() ? "" : ", ") << body << "}";
+  return spec;
+}
+
+std::string error_of(const fs::path& spec) {
+  try {
+    load_sweep_spec(spec.string());
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SweepSpec, AxesMakeTheProductWithStableNames) {
+  const fs::path dir = fresh_dir("product");
+  const Sweep s = load_sweep_spec(write_spec(dir, R"(
+    "overrides": {"num_iterations": 3},
+    "axes": {"agent": {"pearl": {"agent": "pearl"},
+                       "sp": {"agent": "stochastic-pearl", "kl_lambda": 0.5}},
+             "seed": [1, 2, 3]})").string());
+  ASSERT_EQ(s.runs.size(), 6u);
+  EXPECT_EQ(s.axes, (std::vector<std::string>{"agent", "seed"}));
+  EXPECT_EQ(s.runs[0].name, "agent-pearl_seed-1");
+  EXPECT_EQ(s.runs[5].name, "agent-sp_seed-3");
+  EXPECT_EQ(s.runs[4].config["agent"], "stochastic-pearl");
+  EXPECT_EQ(s.runs[4].config["kl_lambda"], 0.5);
+  EXPECT_EQ(s.runs[4].config["seed"], 2);
+  EXPECT_EQ(s.runs[4].config["num_iterations"], 3);
+  EXPECT_EQ(s.runs[4].config["run_dir"], "runs/agent-sp_seed-2");
+  EXPECT_EQ(s.runs[4].labels["agent"], "sp");
+  EXPECT_EQ(s.dir, (dir / "sweep").string());
+  EXPECT_EQ(s.name, "sweep");
+}
+
+TEST(SweepSpec, AnExplicitListPicksPointsOfTheProduct) {
+  const Sweep s = load_sweep_spec(write_spec(fresh_dir("list"), R"(
+    "axes": {"seed": [1, 2, 3], "lr": [0.001, 0.0003]},
+    "runs": [{"seed": 3, "lr": 0.001}, {"seed": 1, "lr": 0.0003}])").string());
+  ASSERT_EQ(s.runs.size(), 2u);
+  EXPECT_EQ(s.runs[0].name, "seed-3_lr-0.001");
+  EXPECT_EQ(s.runs[1].config["lr"], 0.0003);
+}
+
+TEST(SweepSpec, BadSpecsAreOneLineErrorsNamingTheProblem) {
+  const fs::path dir = fresh_dir("errors");
+  std::string e = error_of(write_spec(dir, R"("axis": {"seed": [1]})"));
+  EXPECT_NE(e.find("unknown sweep key 'axis'"), std::string::npos) << e;
+  EXPECT_NE(e.find("spec.json"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("axes": {"seed": []})"));
+  EXPECT_NE(e.find("axis 'seed' is empty"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("overrides": {"learning_rate": 0.1})"));
+  EXPECT_NE(e.find("learning_rate"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("axes": {"agent": {"x": {"agnet": "pearl"}}})"));
+  EXPECT_NE(e.find("agnet"), std::string::npos) << e;
+  EXPECT_NE(e.find("axis 'agent' value 'x'"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("axes": {"seed": [1]}, "runs": [{"seed": 4}])"));
+  EXPECT_NE(e.find("axis 'seed' has no value '4'"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("axes": {"agent": ["unicorn"]})"));
+  EXPECT_NE(e.find("unknown agent 'unicorn'"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("slurm": {"mem": "1G", "qos": "x"})"));
+  EXPECT_NE(e.find("unknown slurm key 'qos'"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(SweepFolder, HoldsTheExpandedSweepAndRefusesAnotherOne) {
+  const fs::path dir = fresh_dir("folder");
+  const Sweep s = load_sweep_spec(write_spec(dir, R"("axes": {"seed": [1, 2]})").string());
+  prepare_sweep(s);
+  EXPECT_TRUE(fs::exists(dir / "sweep/sweep.json"));
+  const nlohmann::json config = nlohmann::json::parse(slurp(dir / "sweep/runs/seed-2/config.json"));
+  EXPECT_EQ(config["seed"], 2);
+  const Sweep again = open_sweep(s.dir);
+  EXPECT_EQ(again.runs.size(), 2u);
+  EXPECT_EQ(again.runs[1].config, s.runs[1].config);
+  prepare_sweep(s);  // the same sweep again: fine
+  const Sweep other = load_sweep_spec(write_spec(dir, R"("axes": {"seed": [1, 3]})").string());
+  EXPECT_THROW(prepare_sweep(other), std::invalid_argument);
+  for (const RunStatus& r : sweep_status(s)) {
+    EXPECT_EQ(r.state, RunStatus::State::kPending);
+    EXPECT_EQ(r.num_iterations, 12);
+  }
+}
+
+TEST(SlurmScript, OneArrayTaskPerRunAndNoPathOfThisMachine) {
+  const fs::path dir = fresh_dir("script");
+  const Sweep s = load_sweep_spec(write_spec(dir, R"(
+    "overrides": {"threads": 2}, "axes": {"seed": [1, 2, 3]},
+    "slurm": {"time": "00:10:00", "mem": "500M", "partition": "cpu"})").string());
+  const std::string script = slurm_script(s);
+  for (const char* line : {"#SBATCH --cpus-per-task=2\n", "#SBATCH --time=00:10:00\n",
+                           "#SBATCH --mem=500M\n", "#SBATCH --partition=cpu\n", "  seed-3\n",
+                           "\"${OCEAN:-ocean}\" sweep run \"$run\""})
+    EXPECT_NE(script.find(line), std::string::npos) << line << "\n" << script;
+  EXPECT_EQ(script.find(dir.string()), std::string::npos) << script;
+  EXPECT_EQ(script.find(OCEAN_BINARY), std::string::npos) << script;
+}
+
+// Runs `ocean ARGS...` to completion; returns its exit status.
+int run_ocean(const std::vector<std::string>& args) {
+  std::string command = OCEAN_BINARY;
+  for (const std::string& a : args) command += " '" + a + "'";
+  const int status = std::system((command + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(LocalBackend, AnInterruptedSweepRestartedEqualsAnUninterruptedOne) {
+  const fs::path dir = fresh_dir("local");
+  const fs::path spec = write_spec(dir, R"("axes": {"seed": [1, 2, 3]})");
+  const std::string whole = (dir / "whole").string(), split = (dir / "split").string();
+  ASSERT_EQ(run_ocean({"sweep", spec.string(), "--dir", whole, "--jobs", "2"}), 0);
+
+  // Start the same sweep, and interrupt it once a run is past its first checkpoint.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    execl(OCEAN_BINARY, OCEAN_BINARY, "sweep", spec.c_str(), "--dir", split.c_str(), "--jobs", "2",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path first = fs::path(split) / "runs/seed-1";
+  for (int i = 0; i < 3000; ++i) {
+    if (fs::exists(first / "checkpoint.bin") && fs::exists(first / "metrics.csv") &&
+        read_metrics_csv((first / "metrics.csv").string()).size() >= 3)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const Sweep s = open_sweep(split);
+  int done = 0;
+  for (const RunStatus& r : sweep_status(s)) {
+    done += r.state == RunStatus::State::kDone;
+    EXPECT_NE(r.state, RunStatus::State::kFailed) << r.note;
+  }
+  EXPECT_LT(done, 3) << "the sweep finished before it was interrupted: nothing was tested";
+
+  ASSERT_EQ(run_ocean({"sweep", spec.string(), "--dir", split, "--jobs", "2"}), 0);
+  for (const SweepRun& r : s.runs) {
+    const std::string a = slurp(fs::path(whole) / "runs" / r.name / "metrics.csv");
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, slurp(fs::path(split) / "runs" / r.name / "metrics.csv")) << r.name;
+  }
+  for (const RunStatus& r : sweep_status(s)) EXPECT_EQ(r.state, RunStatus::State::kDone);
+  // Started once more, the sweep skips every run.
+  ASSERT_EQ(run_ocean({"sweep", spec.string(), "--dir", split}), 0);
+  EXPECT_EQ(slurp(fs::path(whole) / "runs/seed-1/metrics.csv"),
+            slurp(fs::path(split) / "runs/seed-1/metrics.csv"));
+}
+
+}  // namespace
+}  // namespace ocean::bench
