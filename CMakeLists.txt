@@ -56,10 +56,3 @@ add_subdirectory(ocean)
 add_subdirectory(baselines)
 add_subdirectory(bench)
 
-if(OCEAN_BUILD_TESTS)
-  find_package(Python3 COMPONENTS Interpreter)
-  if(Python3_Interpreter_FOUND)
-    add_test(NAME results_plot_test
-             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/results/plot_test.py)
-  endif()
-endif()

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -64,16 +65,20 @@ struct Axis {
   std::vector<std::pair<std::string, Json>> values;
 };
 
-Axis parse_axis(const std::string& spec, const std::string& name, const Json& v) {
+// An axis in the spec's order (a list's, or the variants' as written).
+Axis parse_axis(const std::string& spec, const std::string& name, const OrderedJson& v) {
   Axis axis{name, {}};
   if (v.is_array()) {
-    for (const Json& x : v) axis.values.emplace_back(label_of(x), Json{{name, x}});
+    for (const OrderedJson& x : v) {
+      const Json value = Json::parse(x.dump());
+      axis.values.emplace_back(label_of(value), Json{{name, value}});
+    }
   } else if (v.is_object()) {
     for (const auto& [label, keys] : v.items()) {
       if (!keys.is_object())
         throw std::invalid_argument(spec + ": axis '" + name + "' variant '" + label +
                                     "' must be an object of config keys");
-      axis.values.emplace_back(sanitize(label), keys);
+      axis.values.emplace_back(sanitize(label), Json::parse(keys.dump()));
     }
   } else {
     throw std::invalid_argument(spec + ": axis '" + name +
@@ -201,6 +206,33 @@ std::string exit_text(int status) {
   return "signal " + std::to_string(WTERMSIG(status));
 }
 
+// The CPU model and core count of this machine (from /proc/cpuinfo).
+std::string machine() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string model = "unknown CPU";
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  return model + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " cores";
+}
+
+// Appends one line per local invocation to DIR/sweep_log.txt: when, where, how many at a time,
+// what it did and its wall time (on a shared machine the wall time is inflated).
+void log_invocation(const Sweep& sweep, int jobs, size_t finished, size_t failed, size_t skipped,
+                    double seconds, bool interrupted) {
+  char when[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::ostringstream line;
+  line << when << "  local, --jobs " << jobs << ", " << machine() << ": " << finished
+       << " runs finished here, " << failed << " failed, " << skipped << " already done; wall "
+       << long(seconds + 0.5) << " s" << (interrupted ? " (interrupted)" : "") << "\n";
+  const fs::path log = fs::path(sweep.dir) / "sweep_log.txt";
+  write_text(log, read_text(log) + line.str());
+}
+
 int run_local(const Sweep& sweep, int jobs, std::ostream& progress) {
   const std::string binary = ocean_binary();
   std::vector<size_t> todo;
@@ -237,6 +269,7 @@ int run_local(const Sweep& sweep, int jobs, std::ostream& progress) {
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   g_stop = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   line();
   while (!g_stop && (next < todo.size() || !running.empty())) {
     while (!g_stop && running.size() < size_t(jobs) && next < todo.size()) {
@@ -284,6 +317,9 @@ int run_local(const Sweep& sweep, int jobs, std::ostream& progress) {
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
+  log_invocation(sweep, jobs, finished_here, failed, skipped,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                 g_stop != 0);
   if (g_stop) return kInterrupted;
   return failed == 0 ? kOk : kRunError;
 }
@@ -467,7 +503,7 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
   if (spec.contains("axes")) {
     if (!spec["axes"].is_object()) throw std::invalid_argument(path + ": 'axes' must be an object");
     for (const auto& [name, v] : spec["axes"].items()) {
-      axes.push_back(parse_axis(path, name, Json::parse(v.dump())));
+      axes.push_back(parse_axis(path, name, v));
       sweep.axes.push_back(name);
     }
   }
@@ -563,8 +599,13 @@ void prepare_sweep(const Sweep& sweep) {
   const fs::path file = fs::path(sweep.dir) / "sweep.json";
   const Json j = sweep_json(sweep);
   if (fs::exists(file)) {
-    const Sweep old = open_sweep(sweep.dir);
-    if (sweep_json(old)["runs"] != j["runs"])
+    // The same runs (names and configs), in any order: the order is not part of a sweep.
+    auto by_name = [](const Sweep& s) {
+      std::map<std::string, Json> runs;
+      for (const SweepRun& r : s.runs) runs[r.name] = r.config;
+      return runs;
+    };
+    if (by_name(open_sweep(sweep.dir)) != by_name(sweep))
       throw std::invalid_argument(sweep.dir + " holds a different sweep (its sweep.json has other runs or configs); use another --dir");
   }
   fs::create_directories(fs::path(sweep.dir) / "slurm");

@@ -56,13 +56,13 @@ TEST(SweepSpec, AxesMakeTheProductWithStableNames) {
   const fs::path dir = fresh_dir("product");
   const Sweep s = load_sweep_spec(write_spec(dir, R"(
     "overrides": {"num_iterations": 3},
-    "axes": {"agent": {"pearl": {"agent": "pearl"},
+    "axes": {"agent": {"zpearl": {"agent": "pearl"},
                        "sp": {"agent": "stochastic-pearl", "kl_lambda": 0.5}},
              "seed": [1, 2, 3]})").string());
   ASSERT_EQ(s.runs.size(), 6u);
   EXPECT_EQ(s.axes, (std::vector<std::string>{"agent", "seed"}));
-  EXPECT_EQ(s.runs[0].name, "agent-pearl_seed-1");
-  EXPECT_EQ(s.runs[5].name, "agent-sp_seed-3");
+  EXPECT_EQ(s.runs[0].name, "agent-zpearl_seed-1");
+  EXPECT_EQ(s.runs[5].name, "agent-sp_seed-3");  // the variants in the spec's order
   EXPECT_EQ(s.runs[4].config["agent"], "stochastic-pearl");
   EXPECT_EQ(s.runs[4].config["kl_lambda"], 0.5);
   EXPECT_EQ(s.runs[4].config["seed"], 2);

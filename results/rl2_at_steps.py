@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
 """Markdown table of test returns at a given env-step budget (the last evaluation at or below
 it), mean +- std over seeds and per seed: how on-policy runs that go on longer compare at the
-off-policy agents' budget. Usage: rl2_at_steps.py RUNS_DIR STEPS METRIC[,METRIC...] NAME ..."""
-import csv, glob, os, statistics, sys
+off-policy agents' budget. Usage: rl2_at_steps.py SWEEP_DIR STEPS METRIC[,METRIC...]
+(an `ocean sweep` folder; its runs grouped by every axis but seed)."""
+import csv, json, os, statistics, sys
 
-runs, steps, metrics, names = sys.argv[1], float(sys.argv[2]), sys.argv[3].split(","), sys.argv[4:]
+sweep, steps, metrics = sys.argv[1], float(sys.argv[2]), sys.argv[3].split(",")
+groups = {}
+for run in json.load(open(os.path.join(sweep, "sweep.json")))["runs"]:
+    name = ", ".join(v for k, v in run["labels"].items() if k != "seed")
+    groups.setdefault(name, []).append((run["config"]["seed"], os.path.join(sweep, "runs", run["name"], "metrics.csv")))
 
 
 def ms(xs):
@@ -13,12 +18,9 @@ def ms(xs):
 
 print("| agent | seeds | iteration | env steps | " + " | ".join(metrics) + " | per seed (" + metrics[0] + ") |")
 print("|---" * (len(metrics) + 5) + "|")
-for name in names:
+for name, paths in groups.items():
     rows = []
-    for p in sorted(glob.glob(os.path.join(runs, f"{name}-s*.csv"))):
-        seed = os.path.basename(p)[len(name) + 2:-4]
-        if not seed.isdigit():
-            continue
+    for seed, p in sorted(paths):
         kept = [r for r in csv.DictReader(open(p)) if float(r["env_steps"]) <= steps and r.get(metrics[0])]
         if kept:
             rows.append((int(seed), kept[-1]))

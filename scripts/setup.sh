@@ -4,9 +4,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# slurm-wlm and munge: the Slurm backend's integration test runs a single-node Slurm.
 required=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-          libbox2d-dev libbullet-dev)
-optional=(libmujoco-dev libqhull-dev)  # only for the MuJoCo comparison in the benchmarks
+          libbox2d-dev libbullet-dev slurm-wlm munge)
+# libmujoco-dev, libqhull-dev: only for the MuJoCo comparison in the benchmarks;
+# librsvg2-bin: rsvg-convert, with which `ocean report` also writes its plots as PNG.
+optional=(libmujoco-dev libqhull-dev librsvg2-bin)
 
 missing() {
   local p
@@ -25,7 +28,7 @@ if [ -n "$need$want" ]; then
   [ -z "$need" ] || apt-get install -y -qq --no-install-recommends $need >/dev/null
   # shellcheck disable=SC2086
   [ -z "$want" ] || apt-get install -y -qq --no-install-recommends $want >/dev/null ||
-    echo "setup: optional MuJoCo packages unavailable; benchmarks run without the comparison" >&2
+    echo "setup: optional packages unavailable; benchmarks run without the MuJoCo comparison, reports without PNG" >&2
 fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null

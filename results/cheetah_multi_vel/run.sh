@@ -1,73 +1,72 @@
 #!/usr/bin/env bash
 # Issue 7: Cheetah-Multi-Vel(-1, 3), OCEAN vs PEARL vs Stochastic PEARL at a reduced scale
-# (see results/presets/cheetah-multi-vel-small.json and the README for what is reduced).
-# Issue 12 adds RL2 at the same env-step budget (runs and logs in rl2/): rl2 (rl2.json's garage
+# (see results/presets/cheetah-multi-vel-small.json and the README for what is reduced): the
+# sweep spec.json (PEARL and Stochastic PEARL: the preset's 12-D Gaussian, plain product, tasks
+# with replacement; OCEAN: global two 3-D Dirichlets (alpha0 0.8), local two 3-D categoricals,
+# weighted product, tasks without replacement), seeds 0-2.
+# Issue 12 adds RL2 at the same env-step budget, the sweep rl2/spec.json: rl2 (rl2.json's garage
 # settings, trials of 3 episodes to match the 3-episode evaluation: 67 iterations of 10 x 600
 # steps, 402,000 env steps) and rl2-promp (rl2-promp.json's keys: 10 iterations of 100 x 400,
 # 400,000 env steps); the others ran 404,000.
-# Run from anywhere:                 bash results/cheetah_multi_vel/run.sh
-# Re-plot from the saved CSVs only:  bash results/cheetah_multi_vel/run.sh --plot-only
-# Run only the RL2 rows:             bash results/cheetah_multi_vel/run.sh --rl2-only
-# SEEDS="0 1" overrides the seeds, JOBS=N the runs at a time (2), OCEAN=path/to/ocean the binary.
+# Run from anywhere:                  bash results/cheetah_multi_vel/run.sh   (about 22 min per run)
+# Run only the RL2 rows:              bash results/cheetah_multi_vel/run.sh --rl2-only
+# Report from the saved runs only:    bash results/cheetah_multi_vel/run.sh --report-only
+# JOBS (runs at a time, default 1) and OCEAN (the binary) can be set in the environment; a
+# killed run.sh continues where it stopped (finished runs are skipped, others resume).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-source results/lib.sh
+OCEAN=${OCEAN:-./build/bench/ocean}
 OUT=results/cheetah_multi_vel
-PRESET=results/presets/cheetah-multi-vel-small.json
-read -r -a SEEDS <<< "${SEEDS:-0 1 2}"
-TAG=cheetah-multi-vel-small
-AGENTS=(pearl stochastic-pearl ocean)
-RL2_AGENTS=(rl2 rl2-promp)
-# PEARL and Stochastic PEARL: the preset's 12-D Gaussian, plain product, tasks with replacement.
-# OCEAN: global two 3-D Dirichlets (alpha0 0.8), local two 3-D categoricals, weighted product,
-# tasks without replacement (12 latent numbers in all, as PEARL's Gaussian).
-args_of() {
-  case "$1" in
-    pearl)            echo "agent=pearl" ;;
-    stochastic-pearl) echo "agent=stochastic-pearl" ;;
-    ocean)            echo 'agent=ocean product=weighted sample_tasks_with_replacement=false latent=[{"family":"dirichlet","groups":2,"dim":3,"alpha0":0.8}] local_latent=[{"family":"categorical","groups":2,"dim":3}]' ;;
-    rl2)              echo "agent=rl2 episodes_per_trial=3 num_iterations=67" ;;
-    rl2-promp)        echo "agent=rl2 rl2_cell=lstm episodes_per_trial=2 rl2_trials=100 rl2_epochs=5 rl2_minibatch=0 rl2_bptt=32 gae_lambda=1.0 rl2_credit=episode rl2_baseline_fit=task rl2_normalize_advantages=true num_iterations=10" ;;
-  esac
-}
-mkdir -p "$OUT/runs" "$OUT/logs"
-
+JOBS=${JOBS:-1}
 case "${1:-}" in
-  --plot-only) ;;
-  --rl2-only) (OUT=$OUT/rl2 && grid_run "${RL2_AGENTS[*]}" "${SEEDS[*]}") ;;
-  *) grid_run "${AGENTS[*]}" "${SEEDS[*]}" && (OUT=$OUT/rl2 && grid_run "${RL2_AGENTS[*]}" "${SEEDS[*]}") ;;
+  --report-only) ;;
+  --rl2-only) "$OCEAN" sweep "$OUT/rl2/spec.json" --jobs "$JOBS" ;;
+  *) "$OCEAN" sweep "$OUT/spec.json" --jobs "$JOBS" && "$OCEAN" sweep "$OUT/rl2/spec.json" --jobs "$JOBS" ;;
 esac
-
-GROUPS_ARGS=()
-for a in "${AGENTS[@]}"; do
-  CSVS=$(ls "$OUT"/runs/"$a"-s*.csv | paste -sd,)
-  GROUPS_ARGS+=(--group "$a=$CSVS")
-done
-for a in "${RL2_AGENTS[@]}"; do GROUPS_ARGS+=(--group "$a=$(ls "$OUT"/rl2/runs/"$a"-s*.csv | paste -sd,)"); done
-python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return --band std \
-  --title "Cheetah-Multi-Vel(-1,3), reduced scale: test return (mean, std band over seeds)" \
-  --svg "$OUT/test_return.svg" --table "$OUT/table_plot.md"
-python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return_traj0 --band std \
-  --title "Cheetah-Multi-Vel(-1,3): first eval trajectory (prior global z)" \
-  --svg "$OUT/test_return_traj0.svg" --table "$OUT/table_traj0.md"
-python3 results/point_robot_latents/table.py "$OUT/runs" pearl stochastic-pearl ocean > "$OUT/table.md"
-
+"$OCEAN" report "$OUT/sweep" "$OUT/rl2/sweep" --out "$OUT" --diff ocean,pearl \
+  --title "Cheetah-Multi-Vel(-1,3), reduced scale: test return (95% bootstrap band)" > /dev/null
+"$OCEAN" report "$OUT/sweep" "$OUT/rl2/sweep" --out "$OUT" --metric test_return_traj0 --diff ocean,pearl \
+  --title "Cheetah-Multi-Vel(-1,3): first eval trajectory (prior global z)" > /dev/null
 {
-  readme_head "Cheetah-Multi-Vel(-1, 3): OCEAN vs PEARL vs Stochastic PEARL, reduced scale (issue 7)" results/cheetah_multi_vel/run.sh
-  readme_returns "PEARL's score: mean over test tasks of the last eval trajectory's return" --plot-table
+  echo "# Cheetah-Multi-Vel(-1, 3): OCEAN vs PEARL vs Stochastic PEARL, reduced scale (issue 7)"
+  echo
+  echo "Made by \`bash $OUT/run.sh\`: \`ocean sweep $OUT/spec.json --jobs N\` (the runs are"
+  echo "\`sweep/runs/AXES/\`, each with its config, tasks and metrics), then \`ocean report $OUT/sweep\`."
+  echo "The same spec runs on a Slurm cluster with \`ocean sweep $OUT/spec.json --backend slurm\`."
+  echo "The runs here were made before the sweep existed, by the grid runner it replaced (its commands"
+  echo "are \`logs/commands.txt\`, each run's output \`logs/NAME-sSEED.{out,log}\`); \`ocean sweep spec.json\`"
+  echo "checks each run folder's config.json against the spec (they are equal but for run_dir) and"
+  echo "skips the finished runs, and the tables below are \`ocean report\`'s of those saved runs."
+  echo
+  echo '```json'
+  cat "$OUT/spec.json"
+  echo '```'
+  echo
+  echo "## Machine and wall time"
+  echo
+  echo "\`ocean sweep\`'s log (\`sweep/sweep_log.txt\`) and, for runs made before it, the old logs; the CPU was shared with other jobs, so wall times are inflated:"
+  echo
+  cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  echo
+  echo "## Test-task return (PEARL's score: mean over test tasks of the last eval trajectory's return)"
+  echo
+  echo "![test return vs env steps](test_return.svg)"
+  echo
+  cat "$OUT/test_return.md"
+  echo
   echo "First eval trajectory of each test task (global z from the prior; OCEAN's local latent still adapts within it):"
   echo
   echo "![traj0](test_return_traj0.svg)"
   echo
-  cat "$OUT/table_traj0.md"
+  cat "$OUT/test_return_traj0.md"
   echo
   echo "Diagnostics, last 20 iterations, mean over seeds (\`results/point_robot_latents/diag.py\`; traj k = k-th eval trajectory of each test task):"
   echo
-  python3 results/point_robot_latents/diag.py "$OUT/runs" pearl stochastic-pearl ocean
+  python3 results/point_robot_latents/diag.py "$OUT/sweep"
   echo
   echo "Reference: a cheetah standing still (vx = 0, no control cost) on each seed's test tasks (\`results/cheetah_multi_vel/standstill.py\`; the agents share each seed's tasks):"
   echo
-  python3 results/cheetah_multi_vel/standstill.py $(ls "$OUT"/runs/pearl-s*.tasks.json) | sed 's/^/    /'
+  python3 results/cheetah_multi_vel/standstill.py "$OUT"/sweep/runs/agent-pearl_seed-*/tasks.json | sed 's/^/    /'
   echo
   if [[ -f "$OUT/logs/probe.txt" ]]; then
     echo "SAC alone on one task (\`bash results/cheetah_multi_vel/probe.sh\`: agent pearl, one train task, one update per env step):"
@@ -77,10 +76,22 @@ python3 results/point_robot_latents/table.py "$OUT/runs" pearl stochastic-pearl 
   fi
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi
   echo
-  (OUT=$OUT/rl2 && readme_commands "RL2 at the same env-step budget (issue 12)" "results/cheetah_multi_vel/run.sh --rl2-only" | sed 's/^# /## /' && readme_machine)
-  echo "RL2's runs are in the plots and plot.py's tables above. Its returns at the end, deterministic and stochastic policy (it explores by sampling), by eval episode of a test trial (hidden state carried), and the mean stochastic return of its training trials:"
+  echo "## RL2 at the same env-step budget (issue 12)"
   echo
-  python3 results/rl2_at_steps.py "$OUT/rl2/runs" 1e12 test_return,test_return_stochastic,test_return_traj0,test_return_traj2,test_return_stochastic_traj0,test_return_stochastic_traj2,train_trial_return "${RL2_AGENTS[@]}"
+  echo "\`ocean sweep $OUT/rl2/spec.json\` (run by \`run.sh --rl2-only\`; the runs are \`rl2/sweep/runs/\`):"
+  echo
+  echo '```json'
+  cat "$OUT/rl2/spec.json"
+  echo '```'
+  echo
+  echo "The runs here were made before the sweep existed, by the grid runner it replaced (commands \`rl2/logs/commands.txt\`);"
+  echo "\`ocean sweep\` checks each run folder's config against the spec and skips the finished runs. Machine and wall times:"
+  echo
+  cat "$OUT"/rl2/sweep/sweep_log.txt "$OUT"/rl2/logs/machine.txt "$OUT"/rl2/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  echo
+  echo "RL2's runs are in the plots and tables above. Its returns at the end, deterministic and stochastic policy (it explores by sampling), by eval episode of a test trial (hidden state carried), and the mean stochastic return of its training trials:"
+  echo
+  python3 results/rl2_at_steps.py "$OUT/rl2/sweep" 1e12 test_return,test_return_stochastic,test_return_traj0,test_return_traj2,test_return_stochastic_traj0,test_return_stochastic_traj2,train_trial_return
   echo
   if [[ -f "$OUT/rl2/reading.md" ]]; then cat "$OUT/rl2/reading.md"; fi
 } > "$OUT/README.md"

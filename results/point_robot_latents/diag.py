@@ -2,15 +2,17 @@
 """Diagnostics over the last 20 iterations, averaged over seeds: test return by eval trajectory
 index, train_return, kl; plus the whole-run mean of test_return and a NaN check. n/a: the column is absent
 (train_return is only written when num_eval_train_tasks > 0).
-Usage: diag.py RUNS_DIR NAME [NAME ...]   (reads RUNS_DIR/NAME-s*.csv)"""
-import csv, glob, math, os, re, statistics as st, sys
+Usage: diag.py SWEEP_DIR   (an `ocean sweep` folder; groups its runs by every axis but seed)"""
+import csv, json, math, os, statistics as st, sys
 
-runs, names = sys.argv[1], sys.argv[2:]
+sweep = sys.argv[1]
+groups = {}
+for run in json.load(open(os.path.join(sweep, "sweep.json")))["runs"]:
+    name = ", ".join(v for k, v in run["labels"].items() if k != "seed")
+    groups.setdefault(name, []).append(os.path.join(sweep, "runs", run["name"], "metrics.csv"))
 print("| group | seeds | traj0 | traj1 | traj2 | train_return | kl | whole-run mean test_return | NaN/inf in metrics |")
 print("|---|---|---|---|---|---|---|---|---|")
-for n in names:
-    paths = sorted(p for p in glob.glob(os.path.join(runs, f"{n}-s*.csv"))
-                   if re.fullmatch(rf"{re.escape(n)}-s\d+\.csv", os.path.basename(p)))
+for n, paths in groups.items():
     per, bad = [], False
     for p in paths:
         r = list(csv.DictReader(open(p)))

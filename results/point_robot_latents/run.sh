@@ -1,66 +1,46 @@
 #!/usr/bin/env bash
 # Issue 7: the paper's Sec. 3.3 point-robot experiment (goal angle pi * Beta(0.2, 0.2), sparse),
 # PEARL with a weighted product and three global latent spaces of 6 numbers each:
-#   gaussian 1 x 6-D, categorical 3 x 2-D, dirichlet 3 x 2-D; 3 seeds each.
-# Run from anywhere:                 bash results/point_robot_latents/run.sh
-# Re-plot from the saved CSVs only:  bash results/point_robot_latents/run.sh --plot-only
-# The dense variant (context, return and SAC all on -|s - g|; writes results/point_robot_latents/dense/):
-#                                    bash results/point_robot_latents/run.sh --dense [--plot-only]
-# OCEAN=path/to/ocean overrides the binary (default ./build/bench/ocean), JOBS the runs at a time (2).
+#   gaussian 1 x 6-D, categorical 3 x 2-D, dirichlet 3 x 2-D; 3 seeds each (the sweep spec.json).
+# Run from anywhere:                  bash results/point_robot_latents/run.sh
+# Report from the saved runs only:    bash results/point_robot_latents/run.sh --report-only
+# The dense variant (context, return and SAC all on -|s - g|; spec_dense.json, writes dense/):
+#                                     bash results/point_robot_latents/run.sh --dense [--report-only]
+# JOBS (runs at a time, default 1) and OCEAN (the binary) can be set in the environment; a
+# killed run.sh continues where it stopped (finished runs are skipped, others resume).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-source results/lib.sh
+OCEAN=${OCEAN:-./build/bench/ocean}
 HERE=results/point_robot_latents
-OUT=$HERE
-PRESET=results/presets/point-robot-latents-small.json
-TAG=point-robot-latents
+OUT=$HERE SPEC=$HERE/spec.json PRESET=results/presets/point-robot-latents-small.json FLAG=""
 TASK_LINE='Task `point-robot-dirichlet` (80 train / 20 test tasks, sparse return, SAC trained on the dense distance),'
-PLOT_ONLY=0
+JOBS=${JOBS:-1}
+REPORT_ONLY=0
 for arg in "$@"; do
   case "$arg" in
-    --plot-only) PLOT_ONLY=1 ;;
+    --report-only) REPORT_ONLY=1 ;;
     --dense)
-      OUT=$HERE/dense
-      PRESET=results/presets/point-robot-latents-dense.json
-      TAG=point-robot-latents-dense
+      OUT=$HERE/dense SPEC=$HERE/spec_dense.json PRESET=results/presets/point-robot-latents-dense.json FLAG=" --dense"
       TASK_LINE='Task `point-robot-dirichlet` with `sparse=false` (80 train / 20 test tasks; context, return and SAC all on the dense reward -|s - g|),'
-      DENSE_FLAG=" --dense"
       ;;
-    *) echo "usage: run.sh [--dense] [--plot-only]" >&2; exit 2 ;;
+    *) echo "usage: run.sh [--dense] [--report-only]" >&2; exit 2 ;;
   esac
 done
-SEEDS=(0 1 2)
 FAMILIES=(gaussian categorical dirichlet)
-latent_of() {
-  case "$1" in
-    gaussian)    echo '[{"family":"gaussian","groups":1,"dim":6}]' ;;
-    categorical) echo '[{"family":"categorical","groups":3,"dim":2}]' ;;
-    dirichlet)   echo '[{"family":"dirichlet","groups":3,"dim":2}]' ;;
-  esac
-}
-mkdir -p "$OUT/runs" "$OUT/logs"
-
-args_of() { echo "latent=$(latent_of "$1")"; }
-if [[ $PLOT_ONLY == 0 ]]; then
-  grid_run "${FAMILIES[*]}" "${SEEDS[*]}"
+if [[ $REPORT_ONLY == 0 ]]; then
+  mkdir -p "$OUT/trajectories"
+  "$OCEAN" sweep "$SPEC" --jobs "$JOBS"
   for f in "${FAMILIES[@]}"; do  # every step of seed 0's final evaluation, for endpoints.py
-    "$OCEAN" eval "runs/$TAG-$f-s0" --trajectories "$OUT/runs/$f-s0.trajectories.csv" > /dev/null
+    "$OCEAN" eval "$OUT/sweep/runs/latent-${f}_seed-0" \
+      --trajectories "$OUT/trajectories/latent-${f}_seed-0.csv" > /dev/null
   done
 fi
+"$OCEAN" report "$OUT/sweep" --out "$OUT" --diff dirichlet,gaussian \
+  --title "Point robot, goal angle pi*Beta(0.2,0.2): test return (95% bootstrap band)" > /dev/null
 
-GROUPS_ARGS=()
-for f in "${FAMILIES[@]}"; do
-  CSVS=$(printf "$OUT/runs/$f-s%s.csv," "${SEEDS[@]}"); CSVS=${CSVS%,}
-  GROUPS_ARGS+=(--group "$f=$CSVS")
-done
-python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return --band std \
-  --title "Point robot, goal angle pi*Beta(0.2,0.2): test return (mean, std band, 3 seeds)" \
-  --svg "$OUT/test_return.svg" --table "$OUT/table_plot.md"
-python3 "$HERE/table.py" "$OUT/runs" > "$OUT/table.md"
-
+# The preset's differences from PEARL's point-robot preset, read from the files.
 DIFF=$(python3 - "$PRESET" <<'PY'
-import json, sys
-import os
+import json, os, sys
 def resolve(path):  # a preset with its `extends` chain applied
     c = json.load(open(path))
     parent = c.pop("extends", None)
@@ -75,8 +55,20 @@ PY
 )
 
 {
-  readme_commands "Point robot with Beta(0.2, 0.2) goals: Gaussian vs categorical vs Dirichlet global latents (issue 7)" \
-    "results/point_robot_latents/run.sh${DENSE_FLAG:-}"
+  echo "# Point robot with Beta(0.2, 0.2) goals: Gaussian vs categorical vs Dirichlet global latents (issue 7)"
+  echo
+  echo "Made by \`bash $HERE/run.sh$FLAG\`: \`ocean sweep $SPEC --jobs N\` (the runs are"
+  echo "\`sweep/runs/AXES/\`, each with its config, tasks and metrics), then \`ocean report $OUT/sweep\`."
+  echo "The same spec runs on a Slurm cluster with \`ocean sweep $SPEC --backend slurm\`."
+  echo "The runs here were made before the sweep existed, by the grid runner it replaced (its commands"
+  echo "are \`logs/commands.txt\`, each run's output \`logs/FAMILY-sSEED.{out,log}\`); \`ocean sweep\`"
+  echo "checks each run folder's config.json against the spec (they are equal but for run_dir) and"
+  echo "skips the finished runs, and the tables below are \`ocean report\`'s of those saved runs."
+  echo
+  echo '```json'
+  cat "$SPEC"
+  echo '```'
+  echo
   echo "$TASK_LINE"
   echo "agent \`pearl\` (global latent only) with \`product=weighted\`; latents of 6 numbers: Gaussian 1x6, categorical 3x2, Dirichlet 3x2."
   echo
@@ -86,23 +78,34 @@ PY
   echo "|---|---|---|"
   echo "$DIFF"
   echo
-  readme_machine
-  readme_returns "PEARL's score: mean over test tasks of the last eval trajectory's return" --plot-table
+  echo "## Machine and wall time"
+  echo
+  echo "\`ocean sweep\`'s log (\`sweep/sweep_log.txt\`) and, for runs made before it, the old logs; the CPU was shared with other jobs, so wall times are inflated:"
+  echo
+  cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  echo
+  echo "## Test-task return (PEARL's score: mean over test tasks of the last eval trajectory's return)"
+  echo
+  echo "![test return vs env steps](test_return.svg)"
+  echo
+  cat "$OUT/test_return.md"
+  echo
   echo "Diagnostics, last 20 iterations, mean over seeds (\`results/point_robot_latents/diag.py\`; traj k = k-th eval trajectory of each test task):"
   echo
-  python3 results/point_robot_latents/diag.py "$OUT/runs" gaussian categorical dirichlet
+  python3 "$HERE/diag.py" "$OUT/sweep"
   echo
   echo "References on the same test tasks (\`results/point_robot_latents/oracle.py\`: straight to the goal, and standing still):"
   echo
-  python3 "$HERE/oracle.py" $(ls "$OUT"/runs/dirichlet-s*.tasks.json) | sed 's/^/    /'
+  python3 "$HERE/oracle.py" "$OUT"/sweep/runs/latent-dirichlet_seed-*/tasks.json | sed 's/^/    /'
   echo
-  echo "Where seed 0's robot ends each eval trajectory (\`ocean eval runs/$TAG-FAMILY-s0 --trajectories ...\`, then \`results/point_robot_latents/endpoints.py\`):"
+  echo "Where seed 0's robot ends each eval trajectory (\`ocean eval $OUT/sweep/runs/latent-FAMILY_seed-0 --trajectories ...\`, then \`results/point_robot_latents/endpoints.py\`):"
   echo
   for f in "${FAMILIES[@]}"; do
-    if [[ -f "$OUT/runs/$f-s0.trajectories.csv" ]]; then
+    t=$OUT/trajectories/latent-${f}_seed-0.csv
+    if [[ -f $t ]]; then
       echo "$f:"
       echo
-      python3 "$HERE/endpoints.py" "$OUT/runs/$f-s0.trajectories.csv" "$OUT/runs/$f-s0.tasks.json"
+      python3 "$HERE/endpoints.py" "$t" "$OUT/sweep/runs/latent-${f}_seed-0/tasks.json"
       echo
     fi
   done
