@@ -280,7 +280,8 @@ const Command kCommands[] = {
      "run a sweep here or on Slurm; its status; resubmit its unfinished runs",
      ocean::bench::sweep_command},
     {"report", "SWEEP_DIR|RUN_DIR... [--metric M] [--by k1,k2] [--diff A,B]",
-     "tables with bootstrap intervals and learning curves (SVG) of runs", ocean::bench::report_command},
+     "tables with bootstrap intervals and learning curves (SVG) of runs",
+     ocean::bench::report_command},
     {"describe", "ROBOT", "print a robot's model description as JSON", describe_command},
 };
 

@@ -97,7 +97,10 @@ std::vector<std::string> split(const std::string& s) {
 // Tick values covering [lo, hi]: about n steps of 1, 2 or 5 times a power of ten.
 std::vector<double> ticks(double lo, double hi, int n) {
   const double raw = (hi - lo) / n, mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
+  const double step = raw / mag < 1.5   ? mag
+                      : raw / mag < 3.5 ? 2 * mag
+                      : raw / mag < 7.5 ? 5 * mag
+                                        : 10 * mag;
   std::vector<double> out;
   for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step) out.push_back(t);
   return out;
@@ -114,7 +117,8 @@ std::string tick_label(double v) {
 
 std::string escape(const std::string& s) {
   std::string out;
-  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  for (char c : s)
+    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
   return out;
 }
 
@@ -130,14 +134,16 @@ std::vector<ReportRun> load_runs(std::span<const std::string> paths) {
     const fs::path path(p);
     if (fs::exists(path / "sweep.json")) {
       const Sweep sweep = open_sweep(p);
-      for (const SweepRun& r : sweep.runs) runs.push_back(read_run(path / "runs" / r.name, r.labels));
+      for (const SweepRun& r : sweep.runs)
+        runs.push_back(read_run(path / "runs" / r.name, r.labels));
     } else if (fs::exists(path / "metrics.csv") || fs::exists(path / "config.json")) {
       runs.push_back(read_run(path, Json::object()));
     } else if (fs::is_directory(path)) {
       std::vector<fs::path> dirs;
       for (const auto& e : fs::directory_iterator(path))
         if (e.is_directory() && fs::exists(e.path() / "metrics.csv")) dirs.push_back(e.path());
-      if (dirs.empty()) throw std::invalid_argument(p + ": holds no run folders (no */metrics.csv)");
+      if (dirs.empty())
+        throw std::invalid_argument(p + ": holds no run folders (no */metrics.csv)");
       std::sort(dirs.begin(), dirs.end());
       for (const fs::path& d : dirs) runs.push_back(read_run(d, Json::object()));
     } else {
@@ -147,7 +153,8 @@ std::vector<ReportRun> load_runs(std::span<const std::string> paths) {
   return runs;
 }
 
-std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs, const ReportOptions& options) {
+std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
+                                    const ReportOptions& options) {
   std::vector<std::string> by = options.by;
   if (by.empty() && !runs.empty()) {
     for (const auto& [axis, label] : runs.front().labels.items())
@@ -158,7 +165,8 @@ std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs, const Re
   for (const ReportRun& r : runs) {
     std::string name;
     for (const std::string& key : by) name += (name.empty() ? "" : ", ") + key_value(r, key);
-    auto g = std::find_if(groups.begin(), groups.end(), [&](const ReportGroup& x) { return x.name == name; });
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const ReportGroup& x) { return x.name == name; });
     if (g == groups.end()) g = groups.insert(groups.end(), ReportGroup{name, {}, {}, {}});
     const auto pts = points(r, options.metric);
     if (pts.empty()) continue;  // no evaluation yet: listed as unfinished, not averaged
@@ -186,11 +194,13 @@ std::string report_markdown(const std::vector<ReportGroup>& groups, const Report
     fewest = std::min(fewest, g.runs.size());
     std::string per_seed;
     for (size_t i = 0; i < g.runs.size(); ++i)
-      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" + g.runs[i]->config.value("seed", Json()).dump() + ")";
+      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" +
+                  g.runs[i]->config.value("seed", Json()).dump() + ")";
     md << "| " << g.name << " | " << g.runs.size() << " | " << fmt(mean(g.final_values)) << " | "
        << interval(bootstrap_mean(g.final_values, kLevel, options.resamples, rng)) << " | "
-       << fmt(mean(g.last10)) << " | " << interval(bootstrap_mean(g.last10, kLevel, options.resamples, rng))
-       << " | " << per_seed << " |\n";
+       << fmt(mean(g.last10)) << " | "
+       << interval(bootstrap_mean(g.last10, kLevel, options.resamples, rng)) << " | " << per_seed
+       << " |\n";
   }
   std::vector<std::string> diff = options.diff;
   if (diff.empty() && groups.size() == 2) diff = {groups[0].name, groups[1].name};
@@ -200,22 +210,31 @@ std::string report_markdown(const std::vector<ReportGroup>& groups, const Report
       for (const ReportGroup& g : groups)
         if (g.name == diff[size_t(k)]) ab[k] = &g;
     for (int k = 0; k < 2; ++k)
-      if (ab[k] == nullptr) throw std::invalid_argument("--diff: no group named '" + diff[size_t(k)] + "'");
-    md << "\nDifference " << diff[0] << " - " << diff[1] << " (each group's seeds resampled on their own): final "
+      if (ab[k] == nullptr)
+        throw std::invalid_argument("--diff: no group named '" + diff[size_t(k)] + "'");
+    md << "\nDifference " << diff[0] << " - " << diff[1]
+       << " (each group's seeds resampled on their own): final "
        << fmt(mean(ab[0]->final_values) - mean(ab[1]->final_values)) << " "
-       << interval(bootstrap_mean_difference(ab[0]->final_values, ab[1]->final_values, kLevel, options.resamples, rng))
+       << interval(bootstrap_mean_difference(ab[0]->final_values, ab[1]->final_values, kLevel,
+                                             options.resamples, rng))
        << ", last-10 " << fmt(mean(ab[0]->last10) - mean(ab[1]->last10)) << " "
-       << interval(bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel, options.resamples, rng))
+       << interval(bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel,
+                                             options.resamples, rng))
        << ".\n";
   }
   std::string unfinished;
   for (const ReportGroup& g : groups)
     for (const ReportRun* r : g.runs) {
       const int target = r->config.value("num_iterations", 0);
-      const int done = r->metrics.empty() || !r->metrics.back().count("iteration") ? 0 : int(r->metrics.back().at("iteration"));
-      if (done < target) unfinished += "\n- " + r->dir + ": " + std::to_string(done) + " of " + std::to_string(target) + " iterations";
+      const int done = r->metrics.empty() || !r->metrics.back().count("iteration")
+                           ? 0
+                           : int(r->metrics.back().at("iteration"));
+      if (done < target)
+        unfinished += "\n- " + r->dir + ": " + std::to_string(done) + " of " +
+                      std::to_string(target) + " iterations";
     }
-  if (!unfinished.empty()) md << "\nUnfinished runs (their last evaluation so far is counted):" << unfinished << "\n";
+  if (!unfinished.empty())
+    md << "\nUnfinished runs (their last evaluation so far is counted):" << unfinished << "\n";
   if (fewest < 10)
     md << "\nWith " << fewest << " seeds a percentile-bootstrap interval is too narrow (it never "
        << "reaches past the seeds' range; for normal seeds it covers about 0.75 of the time at 3 "
@@ -244,8 +263,10 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
         if (const auto it = m.find(x); it != m.end()) ys.push_back(it->second);
       if (ys.size() != per_run.size()) continue;  // only x values every seed has
       const Interval ci = bootstrap_mean(ys, kLevel, kCurveResamples, rng);
-      c.x.push_back(x), c.mean.push_back(mean(ys)), c.low.push_back(ci.low), c.high.push_back(ci.high);
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, ci.low), y1 = std::max(y1, ci.high);
+      c.x.push_back(x), c.mean.push_back(mean(ys)), c.low.push_back(ci.low),
+          c.high.push_back(ci.high);
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, ci.low),
+      y1 = std::max(y1, ci.high);
     }
     curves.push_back(std::move(c));
   }
@@ -266,7 +287,8 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">"
-    << escape(options.title.empty() ? options.metric + ": mean over seeds, 95% bootstrap band" : options.title)
+    << escape(options.title.empty() ? options.metric + ": mean over seeds, 95% bootstrap band"
+                                    : options.title)
     << "</text>\n";
   for (double t : ticks(x0, x1, 6)) {
     std::snprintf(buf, sizeof buf, "%.1f", px(t));
@@ -280,24 +302,28 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       << "\" stroke=\"#eee\"/>\n<text x=\"" << L - 6 << "\" y=\"" << buf
       << "\" text-anchor=\"end\" dominant-baseline=\"middle\">" << tick_label(t) << "</text>\n";
   }
-  s << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
-    << "\" fill=\"none\" stroke=\"#333\"/>\n"
-    << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\">env steps</text>\n"
-    << "<text transform=\"translate(16," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << escape(options.metric) << "</text>\n";
+  s << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\""
+    << H - T - B << "\" fill=\"none\" stroke=\"#333\"/>\n"
+    << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 12
+    << "\" text-anchor=\"middle\">env steps</text>\n"
+    << "<text transform=\"translate(16," << (T + H - B) / 2
+    << ") rotate(-90)\" text-anchor=\"middle\">" << escape(options.metric) << "</text>\n";
   for (size_t g = 0; g < curves.size(); ++g) {
     const Curve& c = curves[g];
     const char* color = kColors[g % std::size(kColors)];
     std::string band, line;
-    for (size_t i = 0; i < c.x.size(); ++i) band += pt(c.x[i], c.high[i]), line += pt(c.x[i], c.mean[i]);
+    for (size_t i = 0; i < c.x.size(); ++i)
+      band += pt(c.x[i], c.high[i]), line += pt(c.x[i], c.mean[i]);
     for (size_t i = c.x.size(); i-- > 0;) band += pt(c.x[i], c.low[i]);
-    s << "<polygon class=\"band\" points=\"" << band << "\" fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n"
-      << "<polyline class=\"mean\" points=\"" << line << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.8\"/>\n";
+    s << "<polygon class=\"band\" points=\"" << band << "\" fill=\"" << color
+      << "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n"
+      << "<polyline class=\"mean\" points=\"" << line << "\" fill=\"none\" stroke=\"" << color
+      << "\" stroke-width=\"1.8\"/>\n";
     const double ly = T + 16 + 16 * double(g);
     s << "<line x1=\"" << L + 10 << "\" x2=\"" << L + 30 << "\" y1=\"" << ly << "\" y2=\"" << ly
-      << "\" stroke=\"" << color << "\" stroke-width=\"3\"/>\n<text x=\"" << L + 36 << "\" y=\"" << ly
-      << "\" dominant-baseline=\"middle\">" << escape(groups[g].name) << " (" << groups[g].runs.size()
-      << " seeds)</text>\n";
+      << "\" stroke=\"" << color << "\" stroke-width=\"3\"/>\n<text x=\"" << L + 36 << "\" y=\""
+      << ly << "\" dominant-baseline=\"middle\">" << escape(groups[g].name) << " ("
+      << groups[g].runs.size() << " seeds)</text>\n";
   }
   s << "</svg>\n";
   return s.str();
@@ -314,7 +340,8 @@ int report_command(std::span<char*> args) {
       return kOk;
     }
     if (a.starts_with("--")) {
-      if (i + 1 >= args.size() || (a != "--metric" && a != "--by" && a != "--diff" && a != "--out" && a != "--title")) {
+      if (i + 1 >= args.size() ||
+          (a != "--metric" && a != "--by" && a != "--diff" && a != "--out" && a != "--title")) {
         std::fprintf(stderr, "ocean report: unknown or incomplete flag '%s'\n%s", args[i], kUsage);
         return kUsageError;
       }
@@ -335,7 +362,8 @@ int report_command(std::span<char*> args) {
   try {
     const std::vector<ReportRun> runs = load_runs(paths);
     const std::vector<ReportGroup> groups = group_runs(runs, options);
-    if (groups.empty()) throw std::invalid_argument("no run has an evaluation of '" + options.metric + "' yet");
+    if (groups.empty())
+      throw std::invalid_argument("no run has an evaluation of '" + options.metric + "' yet");
     const std::string md = report_markdown(groups, options);
     if (out.empty()) {  // beside the first path
       fs::path first = fs::path(paths.front()).lexically_normal();
@@ -349,7 +377,8 @@ int report_command(std::span<char*> args) {
     std::string wrote = base.string() + ".md, " + base.string() + ".svg";
     if (std::system("command -v rsvg-convert >/dev/null 2>&1") == 0) {
       const std::string png = base.string() + ".png";
-      const std::string cmd = "rsvg-convert -o '" + png + ".tmp' '" + base.string() + ".svg' && mv '" + png + ".tmp' '" + png + "'";
+      const std::string cmd = "rsvg-convert -o '" + png + ".tmp' '" + base.string() +
+                              ".svg' && mv '" + png + ".tmp' '" + png + "'";
       if (std::system(cmd.c_str()) == 0) wrote += ", " + png;
     }
     std::fputs(md.c_str(), stdout);

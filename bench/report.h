@@ -43,7 +43,8 @@ struct ReportGroup {
 };
 
 /// The runs grouped by `options.by` (in order of first appearance).
-std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs, const ReportOptions& options);
+std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
+                                    const ReportOptions& options);
 /// The Markdown report (tables, difference, unfinished runs).
 std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options);
 /// The SVG plot: per group the mean over seeds against env_steps, with a 95% bootstrap band.

@@ -13,14 +13,18 @@ namespace {
 namespace fs = std::filesystem;
 
 // A run folder: config.json (agent, seed, num_iterations) and metrics.csv with `returns`.
-void write_run(const fs::path& dir, const std::string& agent, int seed, const std::vector<double>& returns,
-               int num_iterations) {
+void write_run(const fs::path& dir, const std::string& agent, int seed,
+               const std::vector<double>& returns, int num_iterations) {
   fs::create_directories(dir);
   std::ofstream(dir / "config.json") << nlohmann::json{
-      {"agent", agent}, {"seed", seed}, {"num_iterations", num_iterations}, {"task", "t"}}.dump();
+      {"agent", agent},
+      {"seed", seed},
+      {"num_iterations", num_iterations},
+      {"task", "t"}}.dump();
   std::ofstream csv(dir / "metrics.csv");
   csv << "env_steps,iteration,test_return\n";
-  for (size_t i = 0; i < returns.size(); ++i) csv << 100 * (i + 1) << "," << i + 1 << "," << returns[i] << "\n";
+  for (size_t i = 0; i < returns.size(); ++i)
+    csv << 100 * (i + 1) << "," << i + 1 << "," << returns[i] << "\n";
 }
 
 fs::path runs_folder() {
@@ -62,7 +66,9 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
 
   const std::string svg = report_svg(groups, options);
   size_t curves = 0;
-  for (size_t at = svg.find("class=\"mean\""); at != std::string::npos; at = svg.find("class=\"mean\"", at + 1)) ++curves;
+  for (size_t at = svg.find("class=\"mean\""); at != std::string::npos;
+       at = svg.find("class=\"mean\"", at + 1))
+    ++curves;
   EXPECT_EQ(curves, 2u);
   EXPECT_NE(svg.find("ocean (3 seeds)"), std::string::npos);
 }
@@ -89,7 +95,8 @@ TEST(Report, AMissingMetricOrPathIsAnErrorNamingIt) {
     group_runs(runs, options);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("metrics.csv: no column 'test_retrun'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("metrics.csv: no column 'test_retrun'"), std::string::npos)
+        << e.what();
   }
   options.metric = "test_return";
   options.by = {"colour"};

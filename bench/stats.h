@@ -2,7 +2,8 @@
 // Percentile-bootstrap confidence intervals over seeds (Efron & Tibshirani 1993, ch. 13): the
 // interval of a mean, and of the difference of two groups' means, each resampled with
 // replacement. With few seeds the percentile interval is too narrow (about 0.90 coverage for 10
-// normal samples at a nominal 0.95, 0.75 for 3); `ocean report` prints the number of seeds beside it.
+// normal samples at a nominal 0.95, 0.75 for 3); `ocean report` prints the number of seeds beside
+// it.
 
 #include <span>
 

@@ -7,9 +7,9 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -36,7 +36,8 @@ const char* const kUsage =
     "usage: ocean sweep SPEC.json [--backend local|slurm] [--jobs N] [--dir SWEEP_DIR]\n"
     "       ocean sweep status SWEEP_DIR      per run: pending, running, done, failed\n"
     "       ocean sweep resubmit SWEEP_DIR    submit the unfinished runs to Slurm again\n"
-    "       ocean sweep run RUN_DIR           one run: skip if done, resume if killed, else train\n";
+    "       ocean sweep run RUN_DIR           one run: skip if done, resume if killed, else "
+    "train\n";
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
@@ -52,12 +53,16 @@ void write_text(const fs::path& path, const std::string& text) {
 // A label usable in a folder name: [A-Za-z0-9.+-], anything else becomes '-'.
 std::string sanitize(const std::string& s) {
   std::string out;
-  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-') ? c : '-';
+  for (char c : s)
+    out +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-') ? c : '-';
   return out;
 }
 
 // The label of an axis value given as a plain JSON value: a string as it is, else its JSON.
-std::string label_of(const Json& v) { return sanitize(v.is_string() ? v.get<std::string>() : v.dump()); }
+std::string label_of(const Json& v) {
+  return sanitize(v.is_string() ? v.get<std::string>() : v.dump());
+}
 
 // One axis: its name and its (label, config keys) values.
 struct Axis {
@@ -97,13 +102,16 @@ Json sweep_json(const Sweep& s) {
   Json runs = Json::array();
   for (const SweepRun& r : s.runs)
     runs.push_back({{"name", r.name}, {"labels", r.labels}, {"config", r.config}});
-  return {{"name", s.name},
-          {"axes", s.axes},
-          {"runs", runs},
-          {"slurm", {{"time", s.slurm.time}, {"mem", s.slurm.mem}, {"partition", s.slurm.partition}}}};
+  return {
+      {"name", s.name},
+      {"axes", s.axes},
+      {"runs", runs},
+      {"slurm", {{"time", s.slurm.time}, {"mem", s.slurm.mem}, {"partition", s.slurm.partition}}}};
 }
 
-fs::path run_dir(const Sweep& s, const SweepRun& r) { return fs::path(s.dir) / "runs" / r.name; }
+fs::path run_dir(const Sweep& s, const SweepRun& r) {
+  return fs::path(s.dir) / "runs" / r.name;
+}
 
 // The last non-empty line of a file ("" when there is none).
 std::string last_line(const fs::path& path) {
@@ -131,7 +139,8 @@ std::pair<int, int> progress_of(const fs::path& dir) {
 
 bool is_done(const fs::path& dir) {
   const auto [done, target] = progress_of(dir);
-  return fs::exists(dir / "metrics.csv") ? done >= target : target == 0 && fs::exists(dir / "checkpoint.bin");
+  return fs::exists(dir / "metrics.csv") ? done >= target
+                                         : target == 0 && fs::exists(dir / "checkpoint.bin");
 }
 
 // Runs a shell command, returning (exit status, what it printed on stdout).
@@ -175,7 +184,9 @@ std::string duration(double seconds) {
 // ---- local backend ----
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 // Starts `ocean sweep run DIR` in its own process group (so a Ctrl-C reaches only the sweep,
 // which then stops its runs itself), output appended to the run's stdout.log / stderr.log.
@@ -265,7 +276,8 @@ int run_local(const Sweep& sweep, int jobs, std::ostream& progress) {
   struct sigaction sa {};
   sa.sa_handler = on_signal;  // no SA_RESTART: waitpid returns on Ctrl-C
   sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   g_stop = 0;
@@ -344,7 +356,8 @@ std::string submit(const Sweep& sweep, const std::vector<size_t>& indices) {
 }
 
 // Array task id ("JOB_INDEX") -> Slurm state, from squeue (and sacct when accounting is on).
-std::map<std::string, std::string> queue_states(const Sweep& sweep, std::map<std::string, std::string>* finished) {
+std::map<std::string, std::string> queue_states(const Sweep& sweep,
+                                                std::map<std::string, std::string>* finished) {
   std::map<std::string, std::string> states;
   std::string ids;
   std::ifstream in(fs::path(sweep.dir) / "slurm_jobs.txt");
@@ -372,8 +385,7 @@ std::vector<size_t> unfinished(const Sweep& sweep) {
   std::vector<size_t> out;
   const std::vector<RunStatus> status = sweep_status(sweep);
   for (size_t i = 0; i < status.size(); ++i)
-    if (status[i].state != RunStatus::State::kDone && !status[i].active)
-      out.push_back(i);
+    if (status[i].state != RunStatus::State::kDone && !status[i].active) out.push_back(i);
   return out;
 }
 
@@ -446,10 +458,14 @@ int guarded(const std::function<int()>& body) {
 
 const char* state_name(RunStatus::State state) {
   switch (state) {
-    case RunStatus::State::kPending: return "pending";
-    case RunStatus::State::kRunning: return "running";
-    case RunStatus::State::kDone: return "done";
-    case RunStatus::State::kFailed: return "failed";
+    case RunStatus::State::kPending:
+      return "pending";
+    case RunStatus::State::kRunning:
+      return "running";
+    case RunStatus::State::kDone:
+      return "done";
+    case RunStatus::State::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -464,7 +480,8 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
   if (!spec.is_object()) throw std::invalid_argument(path + ": a sweep spec is a JSON object");
-  const std::set<std::string> known = {"preset", "dir", "name", "overrides", "axes", "runs", "slurm"};
+  const std::set<std::string> known = {"preset", "dir",  "name", "overrides",
+                                       "axes",   "runs", "slurm"};
   for (const auto& [key, v] : spec.items())
     if (!known.count(key))
       throw std::invalid_argument(path + ": unknown sweep key '" + key +
@@ -475,23 +492,28 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
       throw std::invalid_argument(path + ": '" + key + "' must name a " +
                                   (std::string(key) == "dir" ? "folder" : "config file"));
   Sweep sweep;
-  sweep.dir = dir_override.empty() ? (here / spec["dir"].get<std::string>()).lexically_normal().string()
-                                   : dir_override;
+  sweep.dir = dir_override.empty()
+                  ? (here / spec["dir"].get<std::string>()).lexically_normal().string()
+                  : dir_override;
   sweep.name = spec.value("name", fs::path(sweep.dir).filename().string());
   if (spec.contains("slurm")) {
     for (const auto& [key, v] : spec["slurm"].items()) {
-      std::string* field = key == "time" ? &sweep.slurm.time
-                           : key == "mem" ? &sweep.slurm.mem
+      std::string* field = key == "time"        ? &sweep.slurm.time
+                           : key == "mem"       ? &sweep.slurm.mem
                            : key == "partition" ? &sweep.slurm.partition
                                                 : nullptr;
       if (field == nullptr)
-        throw std::invalid_argument(path + ": unknown slurm key '" + key + "' (known: time, mem, partition)");
-      if (!v.is_string()) throw std::invalid_argument(path + ": slurm key '" + key + "' must be a string");
+        throw std::invalid_argument(path + ": unknown slurm key '" + key +
+                                    "' (known: time, mem, partition)");
+      if (!v.is_string())
+        throw std::invalid_argument(path + ": slurm key '" + key + "' must be a string");
       *field = v.get<std::string>();
     }
   }
-  const Json overrides = spec.contains("overrides") ? Json::parse(spec["overrides"].dump()) : Json::object();
-  if (!overrides.is_object()) throw std::invalid_argument(path + ": 'overrides' must be an object of config keys");
+  const Json overrides =
+      spec.contains("overrides") ? Json::parse(spec["overrides"].dump()) : Json::object();
+  if (!overrides.is_object())
+    throw std::invalid_argument(path + ": 'overrides' must be an object of config keys");
   Config base = load_config((here / spec["preset"].get<std::string>()).string());
   try {
     apply_json(base, overrides);
@@ -524,16 +546,19 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
     std::vector<std::vector<size_t>> picked;
     for (const auto& point : spec["runs"]) {
       if (!point.is_object() || point.size() != axes.size())
-        throw std::invalid_argument(path + ": each entry of 'runs' names a label of every axis: " + point.dump());
+        throw std::invalid_argument(
+            path + ": each entry of 'runs' names a label of every axis: " + point.dump());
       std::vector<size_t> p;
       for (const Axis& axis : axes) {
         if (!point.contains(axis.name))
-          throw std::invalid_argument(path + ": an entry of 'runs' lacks axis '" + axis.name + "': " + point.dump());
+          throw std::invalid_argument(path + ": an entry of 'runs' lacks axis '" + axis.name +
+                                      "': " + point.dump());
         const std::string label = label_of(Json::parse(point[axis.name].dump()));
         size_t v = 0;
         while (v < axis.values.size() && axis.values[v].first != label) ++v;
         if (v == axis.values.size())
-          throw std::invalid_argument(path + ": axis '" + axis.name + "' has no value '" + label + "'");
+          throw std::invalid_argument(path + ": axis '" + axis.name + "' has no value '" + label +
+                                      "'");
         p.push_back(v);
       }
       picked.push_back(p);
@@ -551,7 +576,8 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
       try {
         apply_json(c, keys);
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(path + ": axis '" + axes[a].name + "' value '" + label + "': " + e.what());
+        throw std::invalid_argument(path + ": axis '" + axes[a].name + "' value '" + label +
+                                    "': " + e.what());
       }
     }
     if (run.name.empty()) run.name = "run";
@@ -606,7 +632,9 @@ void prepare_sweep(const Sweep& sweep) {
       return runs;
     };
     if (by_name(open_sweep(sweep.dir)) != by_name(sweep))
-      throw std::invalid_argument(sweep.dir + " holds a different sweep (its sweep.json has other runs or configs); use another --dir");
+      throw std::invalid_argument(
+          sweep.dir +
+          " holds a different sweep (its sweep.json has other runs or configs); use another --dir");
   }
   fs::create_directories(fs::path(sweep.dir) / "slurm");
   write_text(file, j.dump(2) + "\n");
@@ -676,7 +704,8 @@ std::string slurm_script(const Sweep& sweep) {
   for (const SweepRun& r : sweep.runs) threads = std::max(threads, r.config.value("threads", 1));
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# Sweep " << sweep.name << ": array task i runs runs[i] with `ocean sweep run`, which skips a\n"
+    << "# Sweep " << sweep.name
+    << ": array task i runs runs[i] with `ocean sweep run`, which skips a\n"
     << "# finished run and resumes a killed one from its checkpoint. Written by `ocean sweep SPEC\n"
     << "# --backend slurm`, which submits it from this folder; by hand (e.g. on a cluster):\n"
     << "#   cd THIS_FOLDER && OCEAN=path/to/ocean sbatch --array=0-" << sweep.runs.size() - 1

@@ -17,9 +17,9 @@ namespace ocean::bench {
 
 /// One run of a sweep.
 struct SweepRun {
-  std::string name;                                   // e.g. "agent-ocean_seed-1"
-  nlohmann::json labels = nlohmann::json::object();   // axis -> label of its value
-  nlohmann::json config;                              // the full config (every key)
+  std::string name;                                  // e.g. "agent-ocean_seed-1"
+  nlohmann::json labels = nlohmann::json::object();  // axis -> label of its value
+  nlohmann::json config;                             // the full config (every key)
 };
 
 /// What the Slurm backend asks for per array task (threads come from the runs' configs).

@@ -38,8 +38,9 @@ std::string slurp(const fs::path& p) {
 // A spec file in `dir` over the tiny preset, with `body` (JSON members) after preset and dir.
 fs::path write_spec(const fs::path& dir, const std::string& body) {
   const fs::path spec = dir / "spec.json";
-  std::ofstream(spec) << R"({"preset": ")" << OCEAN_PRESETS_DIR << R"(/tiny-point-robot.json", "dir": "sweep")"
-                      << (body.empty() ? "" : ", ") << body << "}";
+  std::ofstream(spec) << R"({"preset": ")" << OCEAN_PRESETS_DIR
+                      << R"(/tiny-point-robot.json", "dir": "sweep")" << (body.empty() ? "" : ", ")
+                      << body << "}";
   return spec;
 }
 
@@ -58,7 +59,8 @@ TEST(SweepSpec, AxesMakeTheProductWithStableNames) {
     "overrides": {"num_iterations": 3},
     "axes": {"agent": {"zpearl": {"agent": "pearl"},
                        "sp": {"agent": "stochastic-pearl", "kl_lambda": 0.5}},
-             "seed": [1, 2, 3]})").string());
+             "seed": [1, 2, 3]})")
+                                      .string());
   ASSERT_EQ(s.runs.size(), 6u);
   EXPECT_EQ(s.axes, (std::vector<std::string>{"agent", "seed"}));
   EXPECT_EQ(s.runs[0].name, "agent-zpearl_seed-1");
@@ -76,7 +78,8 @@ TEST(SweepSpec, AxesMakeTheProductWithStableNames) {
 TEST(SweepSpec, AnExplicitListPicksPointsOfTheProduct) {
   const Sweep s = load_sweep_spec(write_spec(fresh_dir("list"), R"(
     "axes": {"seed": [1, 2, 3], "lr": [0.001, 0.0003]},
-    "runs": [{"seed": 3, "lr": 0.001}, {"seed": 1, "lr": 0.0003}])").string());
+    "runs": [{"seed": 3, "lr": 0.001}, {"seed": 1, "lr": 0.0003}])")
+                                      .string());
   ASSERT_EQ(s.runs.size(), 2u);
   EXPECT_EQ(s.runs[0].name, "seed-3_lr-0.001");
   EXPECT_EQ(s.runs[1].config["lr"], 0.0003);
@@ -126,11 +129,12 @@ TEST(SlurmScript, OneArrayTaskPerRunAndNoPathOfThisMachine) {
   const fs::path dir = fresh_dir("script");
   const Sweep s = load_sweep_spec(write_spec(dir, R"(
     "overrides": {"threads": 2}, "axes": {"seed": [1, 2, 3]},
-    "slurm": {"time": "00:10:00", "mem": "500M", "partition": "cpu"})").string());
+    "slurm": {"time": "00:10:00", "mem": "500M", "partition": "cpu"})")
+                                      .string());
   const std::string script = slurm_script(s);
-  for (const char* line : {"#SBATCH --cpus-per-task=2\n", "#SBATCH --time=00:10:00\n",
-                           "#SBATCH --mem=500M\n", "#SBATCH --partition=cpu\n", "  seed-3\n",
-                           "\"${OCEAN:-ocean}\" sweep run \"$run\""})
+  for (const char* line :
+       {"#SBATCH --cpus-per-task=2\n", "#SBATCH --time=00:10:00\n", "#SBATCH --mem=500M\n",
+        "#SBATCH --partition=cpu\n", "  seed-3\n", "\"${OCEAN:-ocean}\" sweep run \"$run\""})
     EXPECT_NE(script.find(line), std::string::npos) << line << "\n" << script;
   EXPECT_EQ(script.find(dir.string()), std::string::npos) << script;
   EXPECT_EQ(script.find(OCEAN_BINARY), std::string::npos) << script;
