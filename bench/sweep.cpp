@@ -621,6 +621,20 @@ Sweep open_sweep(const std::string& dir) {
   return s;
 }
 
+namespace {
+
+// A config as the trainer sees it: keys it lacks (written before they existed) take their
+// defaults, and run_dir, which only says where the run lives, is left out.
+Json effective(const Json& config) {
+  Config c;
+  apply_json(c, config);
+  Json j = to_json(c);
+  j.erase("run_dir");
+  return j;
+}
+
+}  // namespace
+
 void prepare_sweep(const Sweep& sweep) {
   const fs::path file = fs::path(sweep.dir) / "sweep.json";
   const Json j = sweep_json(sweep);
@@ -628,7 +642,7 @@ void prepare_sweep(const Sweep& sweep) {
     // The same runs (names and configs), in any order: the order is not part of a sweep.
     auto by_name = [](const Sweep& s) {
       std::map<std::string, Json> runs;
-      for (const SweepRun& r : s.runs) runs[r.name] = r.config;
+      for (const SweepRun& r : s.runs) runs[r.name] = effective(r.config);
       return runs;
     };
     if (by_name(open_sweep(sweep.dir)) != by_name(sweep))
@@ -642,9 +656,7 @@ void prepare_sweep(const Sweep& sweep) {
     const fs::path dir = run_dir(sweep, r);
     fs::create_directories(dir);
     if (fs::exists(dir / "config.json")) {  // a run folder of this sweep, or an error
-      Json have = Json::parse(read_text(dir / "config.json")), want = r.config;
-      have.erase("run_dir"), want.erase("run_dir");
-      if (have != want)
+      if (effective(Json::parse(read_text(dir / "config.json"))) != effective(r.config))
         throw std::invalid_argument((dir / "config.json").string() +
                                     " differs from the sweep's config of run " + r.name);
     } else {
