@@ -46,7 +46,7 @@ esac
   echo
   echo "\`ocean sweep\`'s log (\`sweep/sweep_log.txt\`) and, for runs made before it, the old logs; the CPU was shared with other jobs, so wall times are inflated:"
   echo
-  cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  { cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null || true; } | sed 's/^/    /'
   echo
   echo "## Test-task return (PEARL's score: mean over test tasks of the last eval trajectory's return)"
   echo
@@ -87,7 +87,7 @@ esac
   echo "The runs here were made before the sweep existed, by the grid runner it replaced (commands \`rl2/logs/commands.txt\`);"
   echo "\`ocean sweep\` checks each run folder's config against the spec and skips the finished runs. Machine and wall times:"
   echo
-  cat "$OUT"/rl2/sweep/sweep_log.txt "$OUT"/rl2/logs/machine.txt "$OUT"/rl2/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  { cat "$OUT"/rl2/sweep/sweep_log.txt "$OUT"/rl2/logs/machine.txt "$OUT"/rl2/logs/wall_times.txt 2>/dev/null || true; } | sed 's/^/    /'
   echo
   echo "RL2's runs are in the plots and tables above. Its returns at the end, deterministic and stochastic policy (it explores by sampling), by eval episode of a test trial (hidden state carried), and the mean stochastic return of its training trials:"
   echo

@@ -61,7 +61,7 @@ PY
   echo
   echo "\`ocean sweep\`'s log (\`sweep/sweep_log.txt\`) and, for runs made before it, the old logs; the CPU was shared with other jobs, so wall times are inflated:"
   echo
-  cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  { cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null || true; } | sed 's/^/    /'
   echo
   echo "## Test-task return (PEARL's score: mean over test tasks of the last trajectory's return)"
   echo

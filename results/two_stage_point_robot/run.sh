@@ -42,7 +42,7 @@ esac
   echo
   echo "\`ocean sweep\`'s log (\`sweep/sweep_log.txt\`) and, for runs made before it, the old logs; the CPU was shared with other jobs, so wall times are inflated:"
   echo
-  cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  { cat "$OUT"/sweep/sweep_log.txt "$OUT"/logs/machine.txt "$OUT"/logs/wall_times.txt 2>/dev/null || true; } | sed 's/^/    /'
   echo
   echo "## Test-task return (the last of two eval episodes per test task; standing still scores -40)"
   echo
@@ -71,7 +71,7 @@ esac
   echo "The runs here were made before the sweep existed, by the grid runner it replaced (commands \`rl2/logs/commands.txt\`);"
   echo "\`ocean sweep\` checks each run folder's config against the spec and skips the finished runs. Machine and wall times:"
   echo
-  cat "$OUT"/rl2/sweep/sweep_log.txt "$OUT"/rl2/logs/machine.txt "$OUT"/rl2/logs/wall_times.txt 2>/dev/null | sed 's/^/    /'
+  { cat "$OUT"/rl2/sweep/sweep_log.txt "$OUT"/rl2/logs/machine.txt "$OUT"/rl2/logs/wall_times.txt 2>/dev/null || true; } | sed 's/^/    /'
   echo
   echo "RL2 goes on to 150 iterations (384,000 env steps); every agent on one plot and in one table (the off-policy agents stop at 35,200):"
   echo

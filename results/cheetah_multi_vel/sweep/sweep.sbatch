@@ -11,15 +11,15 @@
 #SBATCH --mem=4G
 #SBATCH --output=slurm/%A_%a.out
 runs=(
-  agent-ocean_seed-0
-  agent-ocean_seed-1
-  agent-ocean_seed-2
   agent-pearl_seed-0
   agent-pearl_seed-1
   agent-pearl_seed-2
   agent-stochastic-pearl_seed-0
   agent-stochastic-pearl_seed-1
   agent-stochastic-pearl_seed-2
+  agent-ocean_seed-0
+  agent-ocean_seed-1
+  agent-ocean_seed-2
 )
 run=runs/${runs[$SLURM_ARRAY_TASK_ID]}
 rm -f "$run/exit_code"

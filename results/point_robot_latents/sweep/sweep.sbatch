@@ -11,15 +11,15 @@
 #SBATCH --mem=2G
 #SBATCH --output=slurm/%A_%a.out
 runs=(
+  latent-gaussian_seed-0
+  latent-gaussian_seed-1
+  latent-gaussian_seed-2
   latent-categorical_seed-0
   latent-categorical_seed-1
   latent-categorical_seed-2
   latent-dirichlet_seed-0
   latent-dirichlet_seed-1
   latent-dirichlet_seed-2
-  latent-gaussian_seed-0
-  latent-gaussian_seed-1
-  latent-gaussian_seed-2
 )
 run=runs/${runs[$SLURM_ARRAY_TASK_ID]}
 rm -f "$run/exit_code"
