@@ -4,6 +4,7 @@
 
 #include "baselines/context_agent.h"
 #include "baselines/rl2_agent.h"
+#include "baselines/sac_agent.h"
 #include "ocean/ocean_agent.h"
 
 namespace ocean::bench {
@@ -68,9 +69,20 @@ std::unique_ptr<MetaAgent> make_rl2(const Config& c, int obs_dim, int act_dim, R
 
 }  // namespace
 
+bool observes_goal(const Config& c) {
+  return c.agent == "sac-oracle";
+}
+
 std::unique_ptr<MetaAgent> make_agent(const Config& c, int obs_dim, int act_dim, Rng& rng) {
   if (c.agent.rfind("ocean", 0) == 0) return make_ocean(c, obs_dim, act_dim, rng);
   if (c.agent == "rl2") return make_rl2(c, obs_dim, act_dim, rng);
+  if (c.agent == "sac" || c.agent == "sac-oracle")  // the oracle's obs_dim includes the goal
+    return std::make_unique<SacAgent>(
+        SacAgentConfig{.obs_dim = obs_dim,
+                       .act_dim = act_dim,
+                       .use_next_obs_in_context = c.use_next_obs_in_context,
+                       .sac = sac_config(c)},
+        rng);
   ContextAgentConfig a;
   a.obs_dim = obs_dim;
   a.act_dim = act_dim;

@@ -25,7 +25,9 @@ std::vector<Field> fields(Config& c) {
       {"task", &c.task, "registered task family (see `ocean tasks`)"},
       {"task_params", &c.task_params, "the family's parameters (JSON object)"},
       {"seed", &c.seed, "seeds task sets, networks, sampling"},
-      {"agent", &c.agent, "pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global | rl2"},
+      {"agent", &c.agent,
+       "pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global | rl2 | sac (no latent) | "
+       "sac-oracle (no latent, observes the active goal)"},
       {"critic", &c.critic, "v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)"},
       {"latent", &c.latent, "global latent space: list of {family, groups, dim}"},
       {"product", &c.product, "product of experts: plain (PEARL) | weighted (OCEAN)"},
@@ -200,10 +202,12 @@ void validate(const Config& c) {
     require(v >= 0, key, "must be non-negative, got " + std::to_string(v));
   };
   require(c.agent == "pearl" || c.agent == "stochastic-pearl" || c.agent == "ocean" ||
-              c.agent == "ocean-rnn" || c.agent == "ocean-no-global" || c.agent == "rl2",
+              c.agent == "ocean-rnn" || c.agent == "ocean-no-global" || c.agent == "rl2" ||
+              c.agent == "sac" || c.agent == "sac-oracle",
           "agent",
           "unknown agent '" + c.agent +
-              "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global, rl2)");
+              "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global, rl2, sac, "
+              "sac-oracle)");
   auto one_of = [&](const std::string& v, const char* key, const char* a, const char* b) {
     require(v == a || v == b, key, "unknown value '" + v + "' (expected " + a + ", " + b + ")");
   };

@@ -86,7 +86,7 @@ Trainer::Trainer(Config config, bool fresh)
   nn::set_num_threads(config_.threads);
   family_ = tasks::make_family(config_.task, config_.task_params);
   task_set_ = family_->sample_tasks(uint64_t(config_.seed));
-  const tasks::EnvDims dims = family_->dims();
+  tasks::EnvDims dims = family_->dims();
   // A cap below the episode would cut every episode before its later goal switches.
   if (config_.max_path_length < dims.max_steps)
     throw std::invalid_argument(
@@ -95,6 +95,7 @@ Trainer::Trainer(Config config, bool fresh)
         config_.task + " (set it to " + std::to_string(dims.max_steps) +
         ", or shorten the episodes with task_params.max_steps)");
   max_path_ = dims.max_steps;
+  if (observes_goal(config_)) dims.obs_dim += family_->goal_dim();  // sac-oracle
   if (config_.replay_buffer_size < max_path_)
     throw std::invalid_argument(
         "config key 'replay_buffer_size': " + std::to_string(config_.replay_buffer_size) +
@@ -109,7 +110,7 @@ Trainer::Trainer(Config config, bool fresh)
     init_on_policy();  // bench/on_policy.cpp
   } else {
     for (const tasks::Task& t : task_set_.train) {
-      train_envs_.push_back(family_->make_env(t));
+      train_envs_.push_back(make_env(t));
       rl_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
       enc_.emplace_back(dims.obs_dim, dims.act_dim, size_t(config_.replay_buffer_size));
     }
@@ -151,6 +152,12 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
   std::unique_ptr<Trainer> t(new Trainer(c, false));
   t->load_checkpoint(ckpt.string());
   return t;
+}
+
+std::unique_ptr<tasks::Env> Trainer::make_env(const tasks::Task& task) const {
+  std::unique_ptr<tasks::Env> env = family_->make_env(task);
+  env->set_observe_goal(observes_goal(config_));
+  return env;
 }
 
 Trainer::Rollout Trainer::rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
@@ -219,7 +226,7 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
   }
   StepLog log{trajectories};
   for (const tasks::Task& task : tasks) {
-    if (!env) env = family_->make_env(task);
+    if (!env) env = make_env(task);
     for (int run = 0; run < config_.num_evals; ++run) {
       env->set_task(task);  // each run starts the task's schedule afresh (OCEAN's reset_task)
       std::vector<double> returns;

@@ -70,6 +70,8 @@ class Trainer {
     size_t task = 0;
     int run = 0, trajectory = 0;
   };
+  // The family's env for `task`; the oracle's observes the active goal.
+  std::unique_ptr<tasks::Env> make_env(const tasks::Task& task) const;
   Rollout rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
                   ReplayBuffer* enc, const StepLog* log = nullptr);
   void collect(int task, int steps, bool update_posterior, bool add_to_enc);

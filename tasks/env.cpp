@@ -28,12 +28,27 @@ void Env::set_task(const Task& task) {
   running_ = false;
 }
 
+void Env::set_observe_goal(bool on) {
+  if (running_) {
+    throw std::logic_error("task " + task_.family +
+                           ": set_observe_goal during an episode (call it before reset)");
+  }
+  observe_goal_ = on;
+}
+
+void Env::write_goal(float* obs) const {
+  if (!observe_goal_) return;
+  const std::vector<double>& goal = task_.goals[size_t(stage_at(task_, schedule_step_))];
+  for (int i = 0; i < goal_dim_; ++i) obs[dims_.obs_dim + i] = static_cast<float>(goal[i]);
+}
+
 void Env::reset(uint64_t seed, float* obs) {
   rng_.reseed(seed);
   episode_step_ = 0;
   if (restarts_) schedule_step_ = 0;
   stage_ = stage_at(task_, schedule_step_);
   reset_physics(rng_, obs);
+  write_goal(obs);
   running_ = true;
 }
 
@@ -56,6 +71,7 @@ StepResult Env::step(const float* action, float* obs) {
   const Transition t = advance(action_.data(), task_.goals[stage_], obs);
   ++episode_step_;
   ++schedule_step_;
+  write_goal(obs);
   StepResult result;
   result.reward = static_cast<float>(t.reward);
   result.shaped_reward =

@@ -66,14 +66,22 @@ class Env {
   Env(const Env&) = delete;
   Env& operator=(const Env&) = delete;
 
-  // Floats in an observation.
-  int obs_dim() const { return dims_.obs_dim; }
+  // Floats in an observation: the robot's, then the active goal's when observe_goal is on.
+  int obs_dim() const { return dims_.obs_dim + (observe_goal_ ? goal_dim_ : 0); }
   // Floats in an action.
   int act_dim() const { return dims_.act_dim; }
   // Steps in an episode before it is truncated.
   int max_steps() const { return dims_.max_steps; }
   // The task this env runs.
   const Task& task() const { return task_; }
+
+  // With `on`, every observation ends with the active goal (goal_dim numbers, the family's units):
+  // the goal the next step is rewarded for, so it changes at the task's switch steps. This is the
+  // oracle's view (agent sac-oracle); the physics never sees it. Only between episodes (throws
+  // std::logic_error during one); obs_dim() changes at once.
+  void set_observe_goal(bool on);
+  // Whether observations end with the active goal.
+  bool observe_goal() const { return observe_goal_; }
 
   // Replaces the task (validated) and restarts its schedule; takes effect at the next reset.
   void set_task(const Task& task);
@@ -100,10 +108,14 @@ class Env {
   virtual Transition advance(const double* action, std::span<const double> goal, float* obs) = 0;
 
  private:
+  // With observe_goal: writes the goal of the schedule's current step after the robot's obs.
+  void write_goal(float* obs) const;
+
   EnvDims dims_;
   int goal_dim_;
   Task task_;
   bool restarts_;
+  bool observe_goal_ = false;
   Rng rng_;
   std::vector<double> action_;  // (act_dim) the clipped action
   int episode_step_ = 0;

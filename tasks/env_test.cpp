@@ -94,6 +94,30 @@ TEST(Env, ScheduleSwitchesAtTheSwitchStepsAndRestartsEachEpisode) {
   }
 }
 
+// The oracle's view: the observation before each step ends with the goal that step is rewarded
+// for, across both switches, on both schedules; the robot's part is unchanged.
+TEST(Env, ObservedGoalIsTheGoalOfTheNextStepAcrossSwitches) {
+  for (const bool restarts : {true, false}) {
+    LineEnv env(task(), restarts);
+    EXPECT_EQ(env.obs_dim(), 2);
+    env.set_observe_goal(true);
+    ASSERT_EQ(env.obs_dim(), 3);
+    float obs[3];
+    const float zero = 0;
+    int switches = 0;
+    env.reset(0, obs);
+    EXPECT_THROW(env.set_observe_goal(false), std::logic_error);
+    for (int t = 0; t < 6; ++t) {
+      const float observed = obs[2];
+      const StepResult s = env.step(&zero, obs);
+      EXPECT_FLOAT_EQ(observed * 100, s.reward) << "step " << t;
+      EXPECT_FLOAT_EQ(obs[0], 0.0f);
+      if (obs[2] != observed) ++switches;
+    }
+    EXPECT_EQ(switches, 2) << "the goal switched at steps 2 and 4";
+  }
+}
+
 TEST(Env, ReferenceScheduleRunsOnAcrossEpisodesUntilSetTask) {
   LineEnv env(Task{"line", {}, {{1}, {2}, {3}}, {4, 8}}, false);
   float obs[2];
