@@ -5,6 +5,7 @@
 #include "baselines/context_agent.h"
 #include "baselines/rl2_agent.h"
 #include "baselines/sac_agent.h"
+#include "baselines/zero_agent.h"
 #include "ocean/ocean_agent.h"
 
 namespace ocean::bench {
@@ -76,6 +77,9 @@ bool observes_goal(const Config& c) {
 std::unique_ptr<MetaAgent> make_agent(const Config& c, int obs_dim, int act_dim, Rng& rng) {
   if (c.agent.rfind("ocean", 0) == 0) return make_ocean(c, obs_dim, act_dim, rng);
   if (c.agent == "rl2") return make_rl2(c, obs_dim, act_dim, rng);
+  if (c.agent == "zero-action")
+    return std::make_unique<ZeroAgent>(act_dim,
+                                       context_width(obs_dim, act_dim, c.use_next_obs_in_context));
   if (c.agent == "sac" || c.agent == "sac-oracle")  // the oracle's obs_dim includes the goal
     return std::make_unique<SacAgent>(
         SacAgentConfig{.obs_dim = obs_dim,

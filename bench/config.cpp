@@ -27,7 +27,7 @@ std::vector<Field> fields(Config& c) {
       {"seed", &c.seed, "seeds task sets, networks, sampling"},
       {"agent", &c.agent,
        "pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global | rl2 | sac (no latent) | "
-       "sac-oracle (no latent, observes the active goal)"},
+       "sac-oracle (no latent, observes the active goal) | zero-action (standing still)"},
       {"critic", &c.critic, "v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)"},
       {"latent", &c.latent, "global latent space: list of {family, groups, dim}"},
       {"product", &c.product, "product of experts: plain (PEARL) | weighted (OCEAN)"},
@@ -203,11 +203,11 @@ void validate(const Config& c) {
   };
   require(c.agent == "pearl" || c.agent == "stochastic-pearl" || c.agent == "ocean" ||
               c.agent == "ocean-rnn" || c.agent == "ocean-no-global" || c.agent == "rl2" ||
-              c.agent == "sac" || c.agent == "sac-oracle",
+              c.agent == "sac" || c.agent == "sac-oracle" || c.agent == "zero-action",
           "agent",
           "unknown agent '" + c.agent +
               "' (expected pearl, stochastic-pearl, ocean, ocean-rnn, ocean-no-global, rl2, sac, "
-              "sac-oracle)");
+              "sac-oracle, zero-action)");
   auto one_of = [&](const std::string& v, const char* key, const char* a, const char* b) {
     require(v == a || v == b, key, "unknown value '" + v + "' (expected " + a + ", " + b + ")");
   };

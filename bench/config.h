@@ -20,7 +20,7 @@ struct Config {
 
   // ---- agent ----
   std::string agent = "pearl";  // pearl | stochastic-pearl | ocean | ocean-rnn | ocean-no-global |
-                                // rl2 | sac | sac-oracle
+                                // rl2 | sac | sac-oracle | zero-action
   std::string critic = "v";     // v (PEARL's SAC v1) | twin_q (SAC v2, learned alpha)
   nlohmann::json latent = nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":5}])");
   std::string product = "plain";         // product of experts: plain (PEARL) | weighted (OCEAN)

@@ -3,6 +3,7 @@
 // other side at step 20 of 40):
 //  - the oracle's extra observation is, at every step of every evaluation trajectory, the goal
 //    of the stage that step is rewarded for, across the switches;
+//  - standing still (zero-action) scores exactly -40: distance 1 to the active goal at each step;
 //  - learning: SAC that observes the goal (sac-oracle) beats SAC that does not (sac), which can do
 //    no better than wait near the origin (standing still scores -40, straight to each active goal
 //    about -14).
@@ -21,7 +22,7 @@ namespace {
 Config preset(const std::vector<std::string>& overrides) {
   Config c = load_config(OCEAN_PRESETS_DIR "/two-stage-point-robot.json");
   for (const std::string& o : overrides) apply_override(c, o);
-  c.run_dir = (std::filesystem::temp_directory_path() / ("oracle_vs_sac_" + c.agent)).string();
+  c.run_dir = (std::filesystem::temp_directory_path() / ("references_" + c.agent)).string();
   std::filesystem::remove_all(c.run_dir);
   validate(c);
   return c;
@@ -34,7 +35,7 @@ std::vector<double> split_csv(const std::string& line) {
   return v;
 }
 
-TEST(OracleVsSac, OracleObservesTheActiveGoalAtEveryStep) {
+TEST(References, OracleObservesTheActiveGoalAtEveryStep) {
   Trainer t(preset({"agent=sac-oracle"}));
   std::stringstream csv;
   t.evaluate(t.task_set().test, 1, &csv);
@@ -55,8 +56,15 @@ TEST(OracleVsSac, OracleObservesTheActiveGoalAtEveryStep) {
   EXPECT_GT(switches, 0) << "some test trajectory switches goal";
 }
 
+TEST(References, StandingStillScoresTheDistanceToEachGoal) {
+  Trainer t(preset({"agent=zero-action", "num_iterations=1", "num_train_steps_per_itr=0"}));
+  std::ostringstream log;
+  t.run(log);
+  EXPECT_DOUBLE_EQ(t.metrics().metrics().back().at("test_return"), -40.0);
+}
+
 // Seed 1; margin 5. Measured (this machine): sac-oracle -16.9, sac -31.4, with 8,000 updates.
-TEST(OracleVsSac, OracleBeatsPlainSac) {
+TEST(References, OracleBeatsPlainSac) {
   auto final_return = [](const std::string& agent) {
     Trainer t(preset({"agent=" + agent}));
     std::ostringstream log;
