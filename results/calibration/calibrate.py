@@ -7,7 +7,8 @@ A run is deterministic for its seed and nothing in it depends on num_iterations,
 return at iteration N of a long run is the final return of a run of N iterations with the same
 keys. With S the standing-still return and R(n) the oracle's test return at iteration n, the 1x
 budget is the smallest evaluated N with 4N evaluated too such that
-    R(4N) - S >= MIN_GAIN * |S|       (at 4x the oracle clearly learned; MIN_GAIN 0.1), and
+    R(4N) - S >= MIN_GAIN              (at 4x the oracle clearly learned; MIN_GAIN, in return
+                                        units, defaults to 10% of |S|: give it where S is near 0), and
     R(N) - S >= (R(4N) - S) / 2        (at 1x it closed half of that gap).
 Prints one line per candidate N and then `budget N`; exits 1 if none passes."""
 import csv
@@ -22,15 +23,15 @@ def returns(path):
 
 def main():
     oracle, still, updates = returns(sys.argv[1]), returns(sys.argv[2]), int(sys.argv[3])
-    min_gain = float(sys.argv[4]) if len(sys.argv) > 4 else 0.1
     s = statistics.fmean(still.values())  # every evaluation of the same zero-action policy
+    min_gain = float(sys.argv[4]) if len(sys.argv) > 4 else 0.1 * abs(s)
     print(f"standing still {s:.1f} (mean of {len(still)} evaluations, "
           f"{min(still.values()):.1f} to {max(still.values()):.1f}); "
-          f"a clear gain at 4N is >= {min_gain * abs(s):.1f}")
+          f"a clear gain at 4N is >= {min_gain:.1f}")
     found = None
     for n in sorted(k for k in oracle if 4 * k in oracle):
         r1, r4 = oracle[n], oracle[4 * n]
-        ok = r4 - s >= min_gain * abs(s) and r1 - s >= (r4 - s) / 2
+        ok = r4 - s >= min_gain and r1 - s >= (r4 - s) / 2
         print(f"N={n:4d} ({n * updates:6d} updates): R(N) {r1:7.1f}, R(4N) {r4:7.1f}, "
               f"gain at 4N {r4 - s:6.1f}, closed {(r1 - s) / (r4 - s) if r4 != s else 0:5.0%}"
               f"  {'pass' if ok else 'fail'}")

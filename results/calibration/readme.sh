@@ -1,21 +1,31 @@
 #!/usr/bin/env bash
-# Plots and README.md of results/calibration from its saved files (run.sh calls it last):
-#   bash results/calibration/readme.sh N     (N: the 1x budget in iterations)
+# Plot and README.md of one family's calibration from its saved files (run.sh calls it last):
+#   bash results/calibration/readme.sh OUT PRESET N   (N: the 1x budget in iterations, 0: none)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-OUT=results/calibration
-N=$1
+OUT=$1 PRESET=$2 N=$3
 R=$OUT/runs
-python3 - "$R" "$N" > "$OUT/runs/oracle-1x-s0.csv" <<'PY'
+FAMILY=$(python3 -c "import json; print(json.load(open('$R/oracle-s0.config.json'))['task'])")
+LAST=$(python3 -c "import json; print(json.load(open('$R/oracle-s0.config.json'))['num_iterations'])")
+GROUPS_ARGS=(--group "oracle, whole run ($LAST iterations)=$R/oracle-s0.csv")
+prefix() {  # SCALE NAME: the oracle's rows up to SCALE * N iterations (a run of that budget)
+  python3 - "$R" "$(( $1 * N ))" > "$R/oracle-$2-s0.csv" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1] + "/oracle-s0.csv")))
 w = csv.DictWriter(sys.stdout, rows[0].keys(), lineterminator="\n")
 w.writeheader()
 w.writerows(r for r in rows if int(float(r["iteration"])) <= int(sys.argv[2]))
 PY
-python3 results/plot.py --group "oracle 4x=$R/oracle-s0.csv" --group "oracle 1x=$R/oracle-1x-s0.csv" \
-  --group "sac 1x=$R/sac-s0.csv" --group "standing still=$R/still-s0.csv" --metric test_return \
-  --title "Cheetah-Multi-Vel(-1, 3), 500-step episodes: test return, seed 0" \
+  GROUPS_ARGS+=(--group "oracle $2 ($(( $1 * N )) iterations)=$R/oracle-$2-s0.csv")
+}
+if (( N > 0 )); then
+  prefix 4 4x
+  prefix 1 1x
+fi
+if [[ -f "$R/sac-s0.csv" ]]; then GROUPS_ARGS+=(--group "sac 1x=$R/sac-s0.csv"); fi
+GROUPS_ARGS+=(--group "standing still=$R/still-s0.csv")
+python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return \
+  --title "$FAMILY, 500-step episodes: test return, seed 0" \
   --svg "$OUT/test_return.svg" --table "$OUT/table_plot.md"
 rows() { python3 - "$@" <<'PY'
 import csv, sys
@@ -26,16 +36,16 @@ for path in sys.argv[1:]:
 PY
 }
 {
-  echo "# Calibration of the reduced scale: Cheetah-Multi-Vel(-1, 3) (issue 14)"
+  echo "# Calibration of the reduced scale: $FAMILY (issue 14)"
   echo
-  echo "Made by \`bash results/calibration/run.sh\`, one run at a time, one core each:"
+  echo "Made by \`results/calibration/run.sh\` (FAMILY=$FAMILY), one run at a time, one core each:"
   echo
   sed 's/^/    /' "$OUT/logs/commands.txt"
   echo
-  echo "Preset \`results/presets/calib-cheetah-multi-vel.json\` (the 4x run; 1x is \`num_iterations=$N\`):"
+  echo "Preset \`$PRESET\` (the oracle's long run; 1x is \`num_iterations=$N\`, 4x four times that):"
   echo
   echo '```json'
-  cat results/presets/calib-cheetah-multi-vel.json
+  cat "$PRESET"
   echo '```'
   echo
   echo "## The rule (\`calibrate.py\`), on the oracle's run"
@@ -44,21 +54,24 @@ PY
   echo
   echo "## Final test returns (\`runs/*.csv\`)"
   echo
-  rows "$R/oracle-1x-s0.csv" "$R/oracle-s0.csv" "$R/sac-s0.csv" "$R/still-s0.csv" | sed 's/^/    /'
+  rows $(ls "$R"/oracle-1x-s0.csv "$R"/oracle-4x-s0.csv "$R"/oracle-s0.csv "$R"/sac-s0.csv "$R"/still-s0.csv 2>/dev/null) \
+    | sed 's/^/    /'
   echo
   echo "![test return vs env steps](test_return.svg)"
   echo
   cat "$OUT/table_plot.md"
   echo
-  echo "## Time per run at 1x (\`timing.py\` on $(ls "$R"/*-timing-s0.timing.csv | wc -l) short runs)"
-  echo
-  sed 's/^/    /' "$OUT/logs/timing.txt"
-  echo
+  if [[ -f "$OUT/logs/timing.txt" ]]; then
+    echo "## Time per run at 1x (\`timing.py\` on short runs of the same keys)"
+    echo
+    sed 's/^/    /' "$OUT/logs/timing.txt"
+    echo
+  fi
   echo "## Machine"
   echo
   { lscpu | grep -m1 'Model name' | sed 's/  */ /g'
     echo "cores: $(nproc); one run at a time, threads=1; the machine was shared with other jobs (builds, tests, other helpers' runs), so wall times are inflated"
-    echo "ocean binary git $(git rev-parse --short HEAD)"
+    echo "ocean binary built from git $(git log -1 --format=%h -- '*.cpp' '*.h' '*.cmake' CMakeLists.txt) (the last commit that changed its sources)"
     cat "$OUT/logs/"*.time 2>/dev/null; } | sed 's/^/    /'
   echo
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi

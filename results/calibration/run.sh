@@ -11,13 +11,19 @@
 #      scaled to N iterations;
 #   5. the plot (plot.py) and README.md.
 # Run from anywhere: bash results/calibration/run.sh [--skip-oracle]  (--skip-oracle reuses
-# runs/calib-oracle-s0). OCEAN (the binary) and TIMING_ITERS (6) can be set in the environment.
+# runs/$TAG-oracle-s0). From the environment: OCEAN (the binary), TIMING_ITERS (6); and for
+# another family FAMILY (cheetah-multi-vel; its preset is results/presets/calib-$FAMILY.json and
+# its results go to results/calibration/$FAMILY/ unless it is cheetah-multi-vel), MIN_GAIN
+# (calibrate.py's clear gain at 4N; give it where standing still scores about 0) and
+# ONLY_ORACLE=1 (steps 1, 2 and 5 only), STILL_ITERS (iterations of the standing-still run).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source results/lib.sh
+FAMILY=${FAMILY:-cheetah-multi-vel}
 OUT=results/calibration
-PRESET=results/presets/calib-cheetah-multi-vel.json
 TAG=calib
+if [[ "$FAMILY" != cheetah-multi-vel ]]; then OUT=results/calibration/$FAMILY TAG=calib-$FAMILY; fi
+PRESET=results/presets/calib-$FAMILY.json
 TIMING_ITERS=${TIMING_ITERS:-6}
 OCEAN_ARGS='agent=ocean product=weighted sample_tasks_with_replacement=false latent=[{"family":"dirichlet","groups":2,"dim":3,"alpha0":0.8}] local_latent=[{"family":"categorical","groups":2,"dim":3}]'
 N=0
@@ -51,18 +57,23 @@ fi
 key() { python3 -c "import json; print(json.load(open('$OUT/runs/oracle-s0.config.json'))['$1'])"; }
 UPDATES=$(key num_train_steps_per_itr)
 EVERY=$(key eval_every)
-# Standing still over the oracle's whole run (no updates: a minute or two), for the rule and the plot.
-N=$(key num_iterations)
+# Standing still (no updates), for the rule and the plot: over the oracle's whole run, or
+# STILL_ITERS iterations.
+N=${STILL_ITERS:-$(key num_iterations)}
 one still
-python3 "$OUT/calibrate.py" "$OUT/runs/oracle-s0.csv" "$OUT/runs/still-s0.csv" "$UPDATES" \
-  | tee "$OUT/logs/calibrate.txt"
+python3 results/calibration/calibrate.py "$OUT/runs/oracle-s0.csv" "$OUT/runs/still-s0.csv" \
+  "$UPDATES" ${MIN_GAIN:+"$MIN_GAIN"} | tee "$OUT/logs/calibrate.txt" || true
 N=$(awk '/^budget/ {print $2}' "$OUT/logs/calibrate.txt")
-one sac
-: > "$OUT/logs/timing.txt"
-for t in pearl-timing ocean-timing; do
-  one "$t"
-  cp "runs/$TAG-$t-s0/timing.csv" "$OUT/runs/$t-s0.timing.csv"
-  python3 "$OUT/timing.py" "$OUT/runs/$t-s0.timing.csv" "$N" "$EVERY" | tee -a "$OUT/logs/timing.txt"
-done
-for r in oracle sac; do cp "runs/$TAG-$r-s0/timing.csv" "$OUT/runs/$r-s0.timing.csv"; done
-bash "$OUT/readme.sh" "$N"
+cp "runs/$TAG-oracle-s0/timing.csv" "$OUT/runs/oracle-s0.timing.csv"
+if [[ -n "$N" && -z "${ONLY_ORACLE:-}" ]]; then
+  one sac
+  cp "runs/$TAG-sac-s0/timing.csv" "$OUT/runs/sac-s0.timing.csv"
+  : > "$OUT/logs/timing.txt"
+  for t in pearl-timing ocean-timing; do
+    one "$t"
+    cp "runs/$TAG-$t-s0/timing.csv" "$OUT/runs/$t-s0.timing.csv"
+    python3 results/calibration/timing.py "$OUT/runs/$t-s0.timing.csv" "$N" "$EVERY" \
+      | tee -a "$OUT/logs/timing.txt"
+  done
+fi
+bash results/calibration/readme.sh "$OUT" "$PRESET" "${N:-0}"
