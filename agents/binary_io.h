@@ -68,7 +68,7 @@ class BinaryReader {
   template <class T>
   void get_vector(std::vector<T>& v, const char* what) {
     const uint64_t n = get<uint64_t>(what);
-    check(n * sizeof(T), what);
+    if (n > static_cast<uint64_t>(end_ - p_) / sizeof(T)) fail(what, "truncated");
     v.resize(n);
     take(v.data(), n * sizeof(T), what);
   }
@@ -76,7 +76,8 @@ class BinaryReader {
   void get_matrix(nn::Matrix<T>& m, const char* what) {
     const int64_t r = get<int64_t>(what), c = get<int64_t>(what);
     if (r < 0 || c < 0) fail(what, "bad shape");
-    check(static_cast<uint64_t>(r * c) * sizeof(T), what);
+    const auto left = static_cast<uint64_t>(end_ - p_) / sizeof(T);
+    if (c > 0 && static_cast<uint64_t>(r) > left / static_cast<uint64_t>(c)) fail(what, "truncated");
     m.resize(r, c);
     take(m.data(), m.size() * sizeof(T), what);
   }
@@ -128,10 +129,14 @@ inline void put_adam(BinaryWriter& out, const nn::Adam<float>& adam) {
 }
 inline void get_adam(BinaryReader& in, nn::Adam<float>& adam) {
   adam.set_steps(in.get<int32_t>("optimiser steps"));
-  for (size_t i = 0; i < adam.first_moments().size(); ++i) {
-    in.get_matrix(adam.first_moments()[i], "optimiser moments");
-    in.get_matrix(adam.second_moments()[i], "optimiser moments");
-  }
+  nn::Matrix<float> m;
+  for (size_t i = 0; i < adam.first_moments().size(); ++i)
+    for (nn::Matrix<float>* moment : {&adam.first_moments()[i], &adam.second_moments()[i]}) {
+      in.get_matrix(m, "optimiser moments");
+      if (m.rows() != moment->rows() || m.cols() != moment->cols())
+        in.fail("optimiser moments", "shape mismatch");
+      *moment = m;
+    }
 }
 
 }  // namespace ocean

@@ -164,10 +164,20 @@ void ReplayBuffer::load(BinaryReader& in) {
   in.get_vector(b.task_reward_, "replay task rewards");
   in.get_vector(b.next_obs_, "replay next observations");
   in.get_vector(b.terminal_, "replay terminals");
-  const uint64_t n = in.get<uint64_t>("replay trajectories");
-  for (uint64_t k = 0; k < n; ++k) {
+  // The invariants add() keeps; a checkpoint that breaks one would index out of bounds later.
+  const size_t n = b.size_;
+  if (n > capacity_ || b.next_ >= capacity_ || (n < capacity_ && b.next_ != n) ||
+      b.open_start_ >= capacity_ || b.open_length_ > n || b.reward_.size() != n ||
+      b.task_reward_.size() != n || b.terminal_.size() != n ||
+      b.obs_.size() != n * size_t(obs_dim_) || b.next_obs_.size() != n * size_t(obs_dim_) ||
+      b.act_.size() != n * size_t(act_dim_))
+    in.fail("replay buffer", "inconsistent sizes");
+  const uint64_t count = in.get<uint64_t>("replay trajectories");
+  for (uint64_t k = 0; k < count; ++k) {
     const uint64_t start = in.get<uint64_t>("replay trajectory");
-    b.trajectories_.push_back({start, in.get<uint64_t>("replay trajectory")});
+    const uint64_t length = in.get<uint64_t>("replay trajectory");
+    if (start >= n || length == 0 || length > n) in.fail("replay trajectory", "out of range");
+    b.trajectories_.push_back({start, length});
   }
   *this = std::move(b);
 }

@@ -3,9 +3,10 @@ add_library(ocean_harness
     ${CMAKE_CURRENT_LIST_DIR}/config.cpp ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
     ${CMAKE_CURRENT_LIST_DIR}/trainer.cpp ${CMAKE_CURRENT_LIST_DIR}/on_policy.cpp
     ${CMAKE_CURRENT_LIST_DIR}/agent_factory.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/micro.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/micro.cpp ${CMAKE_CURRENT_LIST_DIR}/checkpoint.cpp)
 target_link_libraries(ocean_harness PUBLIC ocean_baselines ocean_rl2 ocean_agent ocean_tasks nlohmann_json::nlohmann_json)
 ocean_add_test(config_test ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp ocean_harness)
+ocean_add_test(checkpoint_test ${CMAKE_CURRENT_LIST_DIR}/checkpoint_test.cpp ocean_harness)
 ocean_add_test(trainer_test ${CMAKE_CURRENT_LIST_DIR}/trainer_test.cpp ocean_harness)
 ocean_add_test(on_policy_test ${CMAKE_CURRENT_LIST_DIR}/on_policy_test.cpp ocean_harness)
 ocean_add_test(ocean_vs_pearl_test ${CMAKE_CURRENT_LIST_DIR}/ocean_vs_pearl_test.cpp ocean_harness)

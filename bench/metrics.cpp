@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -43,6 +45,28 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
   });
 }
 
+// The rows of a CSV file written by write_csv whose "iteration" is at most `last`; an unreadable
+// file or row gives fewer rows (timing is wall clock, informative only).
+std::vector<Row> read_csv(const std::string& path, size_t last) {
+  std::ifstream in(path);
+  std::string line, cell;
+  std::vector<std::string> names;
+  if (std::getline(in, line))
+    for (std::istringstream s(line); std::getline(s, cell, ',');) names.push_back(cell);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    Row r;
+    std::istringstream s(line);
+    for (size_t k = 0; k < names.size() && std::getline(s, cell, ','); ++k)
+      if (!cell.empty()) r[names[k]] = std::strtod(cell.c_str(), nullptr);
+    const auto it = r.find("iteration");
+    if (it == r.end() || !(it->second >= 1 && it->second <= double(last))) continue;
+    if (size_t(it->second) != rows.size() + 1) break;  // rows in order, one per iteration
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 }  // namespace
 
 void MetricsLog::append(const Row& metrics, const Row& timing) {
@@ -51,10 +75,9 @@ void MetricsLog::append(const Row& metrics, const Row& timing) {
   write();
 }
 
-void MetricsLog::restore(std::vector<Row> metrics, std::vector<Row> timing) {
+void MetricsLog::restore(std::vector<Row> metrics) {
   metrics_ = std::move(metrics);
-  timing_ = std::move(timing);
-  write();
+  timing_ = read_csv(dir_ + "/timing.csv", metrics_.size());
 }
 
 void MetricsLog::write() const {

@@ -19,13 +19,15 @@ class MetricsLog {
 
   /// Appends a row of deterministic metrics and one of timings; rewrites the files atomically.
   void append(const Row& metrics, const Row& timing);
-  /// Replaces the history (on resume), rewriting the files.
-  void restore(std::vector<Row> metrics, std::vector<Row> timing);
+  /// Replaces the history by a checkpoint's metrics; the timing rows of those iterations come
+  /// from the folder's timing.csv (wall clock is not checkpointed). Writes nothing.
+  void restore(std::vector<Row> metrics);
+  /// Rewrites metrics.csv, metrics.jsonl and timing.csv from the history (atomically).
+  void write() const;
   const std::vector<Row>& metrics() const { return metrics_; }
   const std::vector<Row>& timing() const { return timing_; }
 
  private:
-  void write() const;
   std::string dir_;
   std::vector<Row> metrics_, timing_;
 };

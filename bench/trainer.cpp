@@ -13,35 +13,41 @@
 #include "agents/nn/parallel.h"
 #include "agents/nn/serialize.h"
 #include "bench/agent_factory.h"
+#include "bench/checkpoint.h"
 #include "tasks/registry.h"
 
 namespace ocean::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr char kCheckpointMagic[] = "OCEANCKPT1";
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
   nn::write_file_atomic(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
-void put_rng(BinaryWriter& w, const Rng& rng) {
-  w.put(rng.state());
-}
-void get_rng(BinaryReader& r, Rng& rng) {
-  rng.set_state(r.get<Rng::State>("generator state"));
+// tasks.json must hold the task set that the config gives: it is what results files cite.
+void check_tasks_file(const std::string& path, const tasks::TaskSet& expected) {
+  nlohmann::json saved;
+  tasks::TaskSet parsed;
+  try {
+    saved = nlohmann::json::parse(read_file(path));
+    from_json(saved, parsed);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a task set (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": not a task set (" + e.what() + ")");
+  }
+  nlohmann::json now, back;
+  to_json(now, expected);
+  to_json(back, parsed);
+  if (back != now)
+    throw std::runtime_error(path +
+                             ": differs from the task set that config.json's task, task_params "
+                             "and seed give (edited, or from another run)");
 }
 
 std::string format_duration(double s) {
@@ -134,8 +140,20 @@ Trainer::Trainer(Config config, bool fresh)
   }
 }
 
+std::unique_ptr<Trainer> Trainer::load_run(const std::string& dir, const std::string& checkpoint) {
+  Config c = load_config(dir + "/config.json");
+  c.run_dir = dir;
+  std::unique_ptr<Trainer> t(new Trainer(c, false));
+  check_tasks_file(dir + "/tasks.json", t->task_set_);
+  if (std::filesystem::exists(checkpoint)) t->load_checkpoint(checkpoint);
+  return t;
+}
+
 std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir) {
-  std::unique_ptr<Trainer> t = open(run_dir);
+  if (!std::filesystem::is_directory(run_dir))
+    throw std::runtime_error(run_dir + ": no such run folder");
+  std::unique_ptr<Trainer> t = load_run(run_dir, run_dir + "/checkpoint.bin");
+  t->log_->write();  // rows logged after the checkpoint go; the run logs them again
   return t;
 }
 
@@ -144,13 +162,12 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
   const fs::path p(checkpoint);
   if (!fs::exists(p))
     throw std::runtime_error(checkpoint + ": no such checkpoint file or run folder");
-  const fs::path dir = fs::is_directory(p) ? p : p.parent_path();
+  const fs::path dir = fs::is_directory(p)     ? p
+                       : p.has_parent_path() ? p.parent_path()
+                                             : fs::path(".");
   const fs::path ckpt = fs::is_directory(p) ? p / "checkpoint.bin" : p;
-  Config c = load_config((dir / "config.json").string());
-  c.run_dir = dir.string();
-  std::unique_ptr<Trainer> t(new Trainer(c, false));
-  t->load_checkpoint(ckpt.string());
-  return t;
+  if (!fs::exists(ckpt)) throw std::runtime_error(ckpt.string() + ": no checkpoint yet");
+  return load_run(dir.string(), ckpt.string());
 }
 
 Trainer::Rollout Trainer::rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
@@ -365,58 +382,6 @@ void Trainer::run(std::ostream& progress, int stop_after) {
     progress << std::defaultfloat << std::setprecision(3) << "  (sample " << sample_s << "s, train "
              << train_s << "s, eval " << eval_s << "s)  ETA " << format_duration(eta) << std::endl;
   }
-}
-
-void Trainer::save_checkpoint() const {
-  BinaryWriter w;
-  w.put_string(kCheckpointMagic);
-  w.put_string(to_json(config_).dump());
-  w.put<int32_t>(iteration_);
-  w.put<int64_t>(env_steps_);
-  w.put<int64_t>(train_steps_);
-  w.put<uint64_t>(env_seeds_);
-  put_rng(w, rng_tasks_);
-  put_rng(w, rng_act_);
-  put_rng(w, rng_batch_);
-  put_rng(w, rng_train_);
-  w.put_vector(task_order_);
-  agent_->save(w);
-  for (const ReplayBuffer& b : rl_) b.save(w);
-  for (const ReplayBuffer& b : enc_) b.save(w);
-  nlohmann::json history = {{"metrics", log_->metrics()}, {"timing", log_->timing()}};
-  w.put_string(history.dump());
-  w.put_string(kCheckpointMagic);  // a complete file ends with the magic again
-  nn::write_file_atomic(config_.run_dir + "/checkpoint.bin",
-                        [&](std::ostream& out) { out << w.bytes(); });
-}
-
-void Trainer::load_checkpoint(const std::string& path) {
-  const std::string bytes = read_file(path);
-  BinaryReader r(bytes.data(), bytes.size(), path);
-  if (r.get_string("header") != kCheckpointMagic) r.fail("header", "not a checkpoint");
-  nlohmann::json saved = nlohmann::json::parse(r.get_string("config"));
-  saved.erase("run_dir");
-  nlohmann::json now = to_json(config_);
-  now.erase("run_dir");
-  if (saved != now) r.fail("config", "the run's config.json differs from the checkpoint's");
-  iteration_ = r.get<int32_t>("iteration");
-  env_steps_ = r.get<int64_t>("env steps");
-  train_steps_ = r.get<int64_t>("train steps");
-  env_seeds_ = r.get<uint64_t>("env seeds");
-  get_rng(r, rng_tasks_);
-  get_rng(r, rng_act_);
-  get_rng(r, rng_batch_);
-  get_rng(r, rng_train_);
-  r.get_vector(task_order_, "task order");
-  agent_->load(r);
-  for (ReplayBuffer& b : rl_) b.load(r);
-  for (ReplayBuffer& b : enc_) b.load(r);
-  const nlohmann::json history = nlohmann::json::parse(r.get_string("metrics history"));
-  if (r.get_string("trailer") != kCheckpointMagic || !r.done())
-    r.fail("trailer", "checkpoint is incomplete");
-  std::vector<Row> metrics = history["metrics"].get<std::vector<Row>>();
-  std::vector<Row> timing = history["timing"].get<std::vector<Row>>();
-  log_->restore(std::move(metrics), std::move(timing));
 }
 
 }  // namespace ocean::bench

@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "agents/meta_agent.h"
@@ -36,10 +37,16 @@ class Trainer {
   explicit Trainer(Config config);
   ~Trainer();
   /// The run in `run_dir`, continued from its checkpoint: the rest of the run gives the same
-  /// metrics as an uninterrupted one (same seed and thread count).
+  /// metrics as an uninterrupted one (same seed and thread count). A run killed before its
+  /// first checkpoint starts over. The logs are rewritten from the checkpoint's history.
   static std::unique_ptr<Trainer> resume(const std::string& run_dir);
-  /// Loads `checkpoint` (a checkpoint.bin, or a run folder) for evaluation.
+  /// Loads `checkpoint` (a checkpoint.bin, or a run folder) for evaluation; writes nothing.
+  /// A corrupt, truncated or foreign checkpoint, or a missing or edited tasks.json, is a
+  /// std::runtime_error naming the file and what is wrong.
   static std::unique_ptr<Trainer> open(const std::string& checkpoint);
+  /// Replaces the state by a checkpoint's bytes (checkpoint.h; `source` names them in errors).
+  /// On an error the trainer is left half-loaded: discard it.
+  void load_checkpoint_bytes(std::string_view bytes, const std::string& source);
 
   /// Trains until `config().num_iterations` (or `stop_after` more iterations when >= 0),
   /// printing a progress line per iteration to `progress`. Throws std::runtime_error naming the
@@ -84,8 +91,11 @@ class Trainer {
   double collect_trials();
   // Stochastic-policy test returns: test_return_stochastic and its _traj{k} columns.
   void evaluate_stochastic(Row& metrics, uint64_t seed);
+  // checkpoint.cpp: the payload of checkpoint.bin.
   void save_checkpoint() const;
   void load_checkpoint(const std::string& path);
+  // The run folder's config.json, tasks.json and (when `checkpoint` exists) checkpoint.bin.
+  static std::unique_ptr<Trainer> load_run(const std::string& dir, const std::string& checkpoint);
   uint64_t next_env_seed() { return config_.seed * 1000003ULL + env_seeds_++; }
 
   Config config_;

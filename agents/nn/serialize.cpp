@@ -1,5 +1,6 @@
 #include "agents/nn/serialize.h"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -94,10 +95,11 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
       std::remove(tmp.c_str());
       throw;
     }
-    out.flush();
-    if (!out) {
+    out.close();
+    if (!out) {  // e.g. a full disk: the file it would replace stays as it was
+      const int error = errno;
       std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": write failed");
+      throw std::runtime_error(path + ": write failed (" + std::strerror(error) + ")");
     }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {

@@ -1,0 +1,174 @@
+// The checkpoint file's frame, and Trainer::save_checkpoint / load_checkpoint (the payload), kept
+// here so that the format lives in one file apart from the training loop.
+#include "bench/checkpoint.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "agents/binary_io.h"
+#include "agents/nn/serialize.h"
+#include "bench/trainer.h"
+
+namespace ocean::bench {
+namespace {
+
+constexpr char kMagic[9] = {'O', 'C', 'E', 'A', 'N', 'C', 'K', 'P', 'T'};
+constexpr size_t kHeader = sizeof kMagic + 4 + 8 + 8;  // magic, version, length, checksum
+
+template <class T>
+void put(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+T get(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+std::string hex(uint64_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex << v;
+  return s.str();
+}
+
+// The config as the checkpoint stores it: every key but run_dir (a run folder may move).
+nlohmann::json saved_config(const Config& c) {
+  nlohmann::json j = to_json(c);
+  j.erase("run_dir");
+  return j;
+}
+
+}  // namespace
+
+uint64_t checksum(std::string_view bytes) {
+  constexpr uint64_t kPrime = 0x100000001b3ULL;
+  uint64_t h = 0xcbf29ce484222325ULL;
+  size_t i = 0;
+  for (; i + 8 <= bytes.size(); i += 8) h = (h ^ get<uint64_t>(bytes.data() + i)) * kPrime;
+  for (; i < bytes.size(); ++i) h = (h ^ uint8_t(bytes[i])) * kPrime;
+  return h;
+}
+
+std::string frame_checkpoint(std::string_view payload) {
+  std::string out(kMagic, sizeof kMagic);
+  put<uint32_t>(out, kCheckpointVersion);
+  put<uint64_t>(out, payload.size());
+  put<uint64_t>(out, checksum(payload));
+  out.append(payload);
+  return out;
+}
+
+std::string_view unframe_checkpoint(std::string_view bytes, const std::string& source) {
+  auto fail = [&](const std::string& why) { throw std::runtime_error(source + ": " + why); };
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    fail("not an ocean checkpoint (no OCEANCKPT header)");
+  if (bytes.size() < kHeader)
+    fail("truncated checkpoint header (" + std::to_string(bytes.size()) + " bytes)");
+  const auto version = get<uint32_t>(bytes.data() + sizeof kMagic);
+  if (version != kCheckpointVersion)
+    fail("checkpoint format version " + std::to_string(version) + ", this program reads version " +
+         std::to_string(kCheckpointVersion));
+  const auto length = get<uint64_t>(bytes.data() + sizeof kMagic + 4);
+  const auto stored = get<uint64_t>(bytes.data() + sizeof kMagic + 12);
+  const std::string_view payload = bytes.substr(kHeader);
+  if (payload.size() != length)
+    fail("truncated checkpoint: " + std::to_string(payload.size()) + " of " +
+         std::to_string(length) + " payload bytes" + (payload.size() > length ? " (too many)" : ""));
+  const uint64_t computed = checksum(payload);
+  if (computed != stored)
+    fail("checkpoint is corrupt: checksum " + hex(computed) + " where the file records " +
+         hex(stored));
+  return payload;
+}
+
+void write_checkpoint(const std::string& path, std::string_view payload) {
+  const std::string bytes = frame_checkpoint(payload);
+  nn::write_file_atomic(path, [&](std::ostream& out) {
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+  });
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
+  return s.str();
+}
+
+void Trainer::save_checkpoint() const {
+  BinaryWriter w;
+  w.put_string(saved_config(config_).dump());
+  w.put<int32_t>(iteration_);
+  w.put<int64_t>(env_steps_);
+  w.put<int64_t>(train_steps_);
+  w.put<uint64_t>(env_seeds_);
+  for (const Rng* rng : {&rng_tasks_, &rng_act_, &rng_batch_, &rng_train_}) w.put(rng->state());
+  w.put_vector(task_order_);
+  agent_->save(w);
+  for (const ReplayBuffer& b : rl_) b.save(w);
+  for (const ReplayBuffer& b : enc_) b.save(w);
+  // Only the deterministic metrics: the checkpoint of a resumed run equals an uninterrupted
+  // run's byte for byte (timing.csv keeps the wall-clock rows).
+  w.put_string(nlohmann::json(log_->metrics()).dump());
+  write_checkpoint(config_.run_dir + "/checkpoint.bin", w.bytes());
+}
+
+void Trainer::load_checkpoint(const std::string& path) {
+  load_checkpoint_bytes(read_file(path), path);
+}
+
+void Trainer::load_checkpoint_bytes(std::string_view bytes, const std::string& source) {
+  const std::string_view payload = unframe_checkpoint(bytes, source);
+  BinaryReader r(payload.data(), payload.size(), source);
+  auto parse = [&](const char* part) {
+    const std::string text = r.get_string(part);
+    try {
+      return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      r.fail(part, std::string("not valid JSON (") + e.what() + ")");
+    }
+  };
+  const nlohmann::json saved = parse("the embedded config");
+  const nlohmann::json now = saved_config(config_);
+  if (saved != now) {
+    std::string keys;
+    for (const auto& [key, value] : now.items())
+      if (!saved.is_object() || !saved.contains(key) || saved[key] != value)
+        keys += (keys.empty() ? "" : ", ") + key;
+    if (keys.empty()) keys = "keys it has that the program does not know";
+    r.fail("the embedded config", "the checkpoint is from another config than the run's "
+                                  "config.json (they differ in " + keys + ")");
+  }
+  iteration_ = r.get<int32_t>("iteration");
+  env_steps_ = r.get<int64_t>("env steps");
+  train_steps_ = r.get<int64_t>("train steps");
+  env_seeds_ = r.get<uint64_t>("env seeds");
+  for (Rng* rng : {&rng_tasks_, &rng_act_, &rng_batch_, &rng_train_})
+    rng->set_state(r.get<Rng::State>("generator state"));
+  r.get_vector(task_order_, "task order");
+  for (int task : task_order_)
+    if (task < 0 || size_t(task) >= task_set_.train.size()) r.fail("task order", "bad task index");
+  agent_->load(r);
+  for (ReplayBuffer& b : rl_) b.load(r);
+  for (ReplayBuffer& b : enc_) b.load(r);
+  const nlohmann::json history = parse("metrics history");
+  if (!r.done()) r.fail("the end", "bytes left over");
+  std::vector<Row> metrics;
+  try {
+    metrics = history.get<std::vector<Row>>();
+  } catch (const nlohmann::json::exception& e) {
+    r.fail("metrics history", std::string("not a list of rows (") + e.what() + ")");
+  }
+  if (iteration_ < 0 || metrics.size() != size_t(iteration_))
+    r.fail("metrics history", std::to_string(metrics.size()) + " rows for iteration " +
+                                  std::to_string(iteration_));
+  log_->restore(std::move(metrics));
+}
+
+}  // namespace ocean::bench

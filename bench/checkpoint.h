@@ -1,0 +1,30 @@
+#pragma once
+// checkpoint.bin, the whole state of a run. Format (little-endian): the magic "OCEANCKPT", a
+// u32 format version, a u64 payload length, a u64 checksum of the payload, then the payload
+// (Trainer::save_checkpoint: the config without run_dir, counters, generators, agent, replay
+// buffers, metrics history). The frame is checked in full before any of the payload is read, so
+// a truncated, bit-flipped or wrong-version file is an error naming the file and the problem.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace ocean::bench {
+
+/// The version written; a file of any other version is refused by name.
+inline constexpr uint32_t kCheckpointVersion = 2;
+
+/// 64-bit checksum (FNV-1a over 8-byte words, then the tail bytes): any change confined to one
+/// word changes it; not cryptographic.
+uint64_t checksum(std::string_view bytes);
+/// Frames `payload` (magic, version, length, checksum).
+std::string frame_checkpoint(std::string_view payload);
+/// Checks the frame of `bytes` and returns its payload; `source` names the input in errors
+/// (std::runtime_error "SOURCE: what is wrong").
+std::string_view unframe_checkpoint(std::string_view bytes, const std::string& source);
+/// frame_checkpoint written to `path` atomically.
+void write_checkpoint(const std::string& path, std::string_view payload);
+/// Reads `path` whole (std::runtime_error naming it when it cannot).
+std::string read_file(const std::string& path);
+
+}  // namespace ocean::bench

@@ -1,0 +1,257 @@
+// The checkpoint's frame (every bit flip and truncation caught), and a run folder under bad
+// input and faults: a corrupt, truncated, wrong-version or foreign checkpoint and a missing or
+// edited tasks.json each give an error naming the file and the problem while nothing saved
+// changes; `ocean eval`'s path (Trainer::open + evaluate) writes nothing; a full disk during a
+// checkpoint or metrics write leaves the previous checkpoint intact and the run resumable; a
+// resumed run's checkpoint equals an uninterrupted run's byte for byte.
+#include "bench/checkpoint.h"
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "agents/nn/rng.h"
+#include "bench/trainer.h"
+
+namespace ocean::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Folder = std::map<std::string, std::string>;  // file name -> bytes
+
+// A point-robot run of a few seconds.
+Config tiny(const std::string& name, int iterations) {
+  Config c;
+  apply_json(c, nlohmann::json::parse(R"({
+    "task": "point-robot", "task_params": {"train_tasks": 3, "test_tasks": 2},
+    "latent": [{"family": "gaussian", "groups": 1, "dim": 2}],
+    "net_size": 8, "net_depth": 1, "encoder_size": 8, "encoder_depth": 1,
+    "num_initial_steps": 40, "num_tasks_sample": 1, "num_steps_prior": 20,
+    "num_extra_rl_steps_posterior": 20, "num_train_steps_per_itr": 3, "meta_batch": 2,
+    "batch_size": 8, "embedding_batch_size": 8, "num_steps_per_eval": 40,
+    "num_eval_train_tasks": 1, "checkpoint_every": 1})"));
+  c.num_iterations = iterations;
+  c.run_dir = (fs::temp_directory_path() / ("ocean_checkpoint_test_" + name)).string();
+  fs::remove_all(c.run_dir);
+  return c;
+}
+
+Folder snapshot(const std::string& dir) {
+  Folder f;
+  for (const auto& e : fs::directory_iterator(dir)) f[e.path().filename()] = read_file(e.path());
+  return f;
+}
+
+void write(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
+
+// The error Trainer::open gives on the run (empty when it loads).
+std::string open_error(const std::string& dir) {
+  try {
+    Trainer::open(dir);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Checkpoint, FrameCatchesEveryBitFlipAndTruncation) {
+  std::string payload;
+  for (int i = 0; i < 100; ++i) payload += char(i * 7);
+  const std::string framed = frame_checkpoint(payload);
+  EXPECT_EQ(unframe_checkpoint(framed, "x"), payload);
+  for (size_t bit = 0; bit < framed.size() * 8; ++bit) {
+    std::string bad = framed;
+    bad[bit / 8] = char(bad[bit / 8] ^ (1 << (bit % 8)));
+    EXPECT_THROW(unframe_checkpoint(bad, "x"), std::runtime_error) << "bit " << bit;
+  }
+  for (size_t n = 0; n < framed.size(); ++n)
+    EXPECT_THROW(unframe_checkpoint(framed.substr(0, n), "x"), std::runtime_error) << n;
+  EXPECT_THROW(unframe_checkpoint(framed + "x", "x"), std::runtime_error);
+}
+
+// A run of two iterations, made once; each test corrupts a copy of it.
+class RunFolder : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Config c = tiny("original", 2);
+    std::ostringstream log;
+    Trainer(c).run(log);
+    original_ = new Folder(snapshot(c.run_dir));
+  }
+  static void TearDownTestSuite() { delete original_; }
+  void SetUp() override {
+    dir_ = (fs::temp_directory_path() /
+            ("ocean_checkpoint_test_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())))
+               .string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    for (const auto& [name, bytes] : *original_) write(fs::path(dir_) / name, bytes);
+  }
+  // Expects open() and resume() to fail with both `file` and `what` in the message, leaving
+  // the folder as it was; returns the message.
+  std::string expect_error(const std::string& file, const std::string& what) {
+    const Folder before = snapshot(dir_);
+    const std::string error = open_error(dir_);
+    EXPECT_NE(error.find(file), std::string::npos) << error;
+    EXPECT_NE(error.find(what), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    EXPECT_THROW(Trainer::resume(dir_), std::exception);
+    EXPECT_EQ(snapshot(dir_), before);
+    return error;
+  }
+  fs::path ckpt() const { return fs::path(dir_) / "checkpoint.bin"; }
+  std::string dir_;
+  static Folder* original_;
+};
+Folder* RunFolder::original_ = nullptr;
+
+TEST_F(RunFolder, EvalWritesNothingIntoTheRun) {
+  std::ofstream(fs::path(dir_) / "metrics.csv", std::ios::app) << "a line logged after it\n";
+  const Folder before = snapshot(dir_);
+  std::unique_ptr<Trainer> t = Trainer::open(dir_);
+  t->evaluate(t->task_set().test, 1);
+  EXPECT_EQ(snapshot(dir_), before);
+}
+
+TEST_F(RunFolder, SixtyFourFlippedBytesAreCaught) {
+  std::string bytes = read_file(ckpt());
+  Rng rng(5);
+  for (int k = 0; k < 64; ++k) bytes[rng.below(bytes.size())] ^= char(1 + rng.below(255));
+  write(ckpt(), bytes);
+  expect_error("checkpoint.bin", "corrupt");
+}
+
+TEST_F(RunFolder, AFlipInTheEmbeddedConfigIsCaught) {
+  std::string bytes = read_file(ckpt());
+  bytes[bytes.find("\"lr\"") + 1] = '{';
+  write(ckpt(), bytes);
+  expect_error("checkpoint.bin", "corrupt");
+}
+
+TEST_F(RunFolder, TruncatedCheckpoint) {
+  fs::resize_file(ckpt(), fs::file_size(ckpt()) - 1);
+  expect_error("checkpoint.bin", "truncated");
+  fs::resize_file(ckpt(), 20);
+  expect_error("checkpoint.bin", "truncated");
+  fs::resize_file(ckpt(), 0);
+  expect_error("checkpoint.bin", "not an ocean checkpoint");
+}
+
+TEST_F(RunFolder, WrongVersion) {
+  std::string bytes = read_file(ckpt());
+  bytes[9] = char(kCheckpointVersion + 1);
+  write(ckpt(), bytes);
+  expect_error("checkpoint.bin", "version " + std::to_string(kCheckpointVersion + 1));
+}
+
+TEST_F(RunFolder, CheckpointFromAnotherConfig) {
+  Config other = load_config(dir_ + "/config.json");
+  other.lr = 1e-3;
+  std::ofstream(fs::path(dir_) / "config.json") << to_json(other).dump(2);
+  expect_error("checkpoint.bin", "another config than the run's config.json (they differ in lr)");
+}
+
+TEST_F(RunFolder, MissingOrEditedTasksFile) {
+  fs::remove(fs::path(dir_) / "tasks.json");
+  expect_error("tasks.json", "cannot open");
+  nlohmann::json tasks = nlohmann::json::parse(original_->at("tasks.json"));
+  tasks["test"][0]["goals"][0][0] = tasks["test"][0]["goals"][0][0].get<double>() + 0.5;
+  write(fs::path(dir_) / "tasks.json", tasks.dump(2));
+  expect_error("tasks.json", "differs from the task set");
+  write(fs::path(dir_) / "tasks.json", "{\"train\": [");
+  expect_error("tasks.json", "not a task set");
+}
+
+TEST_F(RunFolder, CorruptConfigFile) {
+  write(fs::path(dir_) / "config.json", "{\"lr\": 0.001,");
+  expect_error("config.json", "invalid JSON");
+}
+
+// A run killed before its first checkpoint starts over; one killed after logging rows past
+// its checkpoint drops them and logs them again: the end is the uninterrupted run's, byte for
+// byte (metrics and checkpoint).
+TEST(Resume, FromAnyPointEqualsAnUninterruptedRun) {
+  Config whole = tiny("whole", 4), late = tiny("late", 4), early = tiny("early", 4);
+  whole.checkpoint_every = late.checkpoint_every = early.checkpoint_every = 2;
+  std::ostringstream log;
+  Trainer(whole).run(log);
+  {  // killed after logging iteration 3, before its checkpoint: the one of iteration 2 stays
+    Trainer t(late);
+    t.run(log, 2);
+    const std::string at2 = read_file(late.run_dir + "/checkpoint.bin");
+    t.run(log, 1);
+    write(late.run_dir + "/checkpoint.bin", at2);
+  }
+  {
+    std::unique_ptr<Trainer> t = Trainer::resume(late.run_dir);
+    EXPECT_EQ(t->iteration(), 2);
+    EXPECT_EQ(t->metrics().timing().size(), 2u);  // timing rows from timing.csv, up to 2
+    t->run(log);
+  }
+  Trainer(early).run(log, 1);
+  fs::remove(fs::path(early.run_dir) / "checkpoint.bin");
+  Trainer::resume(early.run_dir)->run(log);
+  for (const Config* c : {&late, &early})
+    for (const char* file : {"metrics.csv", "metrics.jsonl", "checkpoint.bin"})
+      EXPECT_EQ(read_file(whole.run_dir + "/" + file), read_file(c->run_dir + "/" + file))
+          << c->run_dir << " " << file;
+}
+
+// A file-size limit stands in for a full disk (SIGXFSZ ignored: the write fails with EFBIG).
+class FullDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    getrlimit(RLIMIT_FSIZE, &saved_);
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+  }
+  void TearDown() override {
+    setrlimit(RLIMIT_FSIZE, &saved_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+  void limit(rlim_t bytes) {
+    rlimit l = saved_;
+    l.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &l);
+  }
+  rlimit saved_{};
+  void (*old_handler_)(int) = nullptr;
+};
+
+TEST_F(FullDisk, FailedWritesKeepTheCheckpointAndTheRunResumes) {
+  Config whole = tiny("disk_whole", 3), c = tiny("disk", 3);
+  std::ostringstream log;
+  Trainer(whole).run(log);
+  Trainer(c).run(log, 1);
+  const std::string ckpt = c.run_dir + "/checkpoint.bin", before = read_file(ckpt);
+  // Room for the metrics files, not for a checkpoint; then not even for the metrics.
+  for (rlim_t bytes : {rlim_t(before.size() / 2), rlim_t(16)}) {
+    std::string error;
+    {
+      std::unique_ptr<Trainer> t = Trainer::resume(c.run_dir);
+      limit(bytes);
+      try {
+        t->run(log);
+      } catch (const std::runtime_error& e) {
+        error = e.what();
+      }
+      setrlimit(RLIMIT_FSIZE, &saved_);
+    }
+    EXPECT_NE(error.find(bytes == 16 ? "metrics" : "checkpoint.bin"), std::string::npos) << error;
+    EXPECT_NE(error.find("write failed (File too large)"), std::string::npos) << error;
+    EXPECT_EQ(read_file(ckpt), before);
+  }
+  Trainer::resume(c.run_dir)->run(log);
+  for (const char* file : {"metrics.csv", "metrics.jsonl", "checkpoint.bin"})
+    EXPECT_EQ(read_file(whole.run_dir + "/" + file), read_file(c.run_dir + "/" + file)) << file;
+}
+
+}  // namespace
+}  // namespace ocean::bench
