@@ -32,7 +32,8 @@ if(OCEAN_SANITIZE OR OCEAN_FUZZ)
   if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
     message(FATAL_ERROR "OCEAN_SANITIZE and OCEAN_FUZZ need a build folder other than build/")
   endif()
-  add_compile_options(-g -fno-omit-frame-pointer)
+  # -O1: quicker to compile than -O3, and the sanitizers' usual choice.
+  add_compile_options(-O1 -g -fno-omit-frame-pointer)
 endif()
 if(OCEAN_SANITIZE)
   # Every report stops the program (halt_on_error), so a test that triggers one fails.

@@ -133,10 +133,11 @@ Trainer::Trainer(Config config, bool fresh)
   std::filesystem::create_directories(config_.run_dir);
   log_ = std::make_unique<MetricsLog>(config_.run_dir);
   if (fresh) {
-    write_json(config_.run_dir + "/config.json", to_json(config_));
+    // config.json last: a folder that has one is a complete run (resumable).
     nlohmann::json tasks_json;
     to_json(tasks_json, task_set_);
     write_json(config_.run_dir + "/tasks.json", tasks_json);
+    write_json(config_.run_dir + "/config.json", to_json(config_));
   }
 }
 
