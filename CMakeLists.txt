@@ -33,7 +33,7 @@ if(OCEAN_SANITIZE OR OCEAN_FUZZ)
     message(FATAL_ERROR "OCEAN_SANITIZE and OCEAN_FUZZ need a build folder other than build/")
   endif()
   # -O1: quicker to compile than -O3, and the sanitizers' usual choice.
-  add_compile_options(-O1 -g -fno-omit-frame-pointer)
+  add_compile_options(-O1 -g1 -fno-omit-frame-pointer)  # -g1: line tables, for stack traces
 endif()
 if(OCEAN_SANITIZE)
   # Every report stops the program (halt_on_error), so a test that triggers one fails.

@@ -288,14 +288,22 @@ std::string help() {
   return out.str();
 }
 
-Config load_config(const std::string& path) {
+namespace {
+
+// A chain of `extends` longer than this is a cycle (a file extending itself, say).
+constexpr int kMaxExtends = 16;
+
+Config load_config(const std::string& path, int depth) {
   Config c;
   const Json j = read_json_file(path);
   if (j.is_object() && j.contains("extends")) {
     if (!j["extends"].is_string())
       throw std::invalid_argument(path + ": 'extends' must name a preset file");
+    if (depth == kMaxExtends)
+      throw std::invalid_argument(path + ": 'extends' chain longer than " +
+                                  std::to_string(kMaxExtends) + " files (a cycle?)");
     const auto base = std::filesystem::path(path).parent_path() / j["extends"].get<std::string>();
-    c = load_config(base.string());
+    c = load_config(base.string(), depth + 1);
   }
   try {
     apply_json(c, j);
@@ -304,5 +312,9 @@ Config load_config(const std::string& path) {
   }
   return c;
 }
+
+}  // namespace
+
+Config load_config(const std::string& path) { return load_config(path, 0); }
 
 }  // namespace ocean::bench

@@ -162,5 +162,18 @@ TEST(Config, Rl2PresetsAndKeys) {
   EXPECT_NE(error_of([&] { validate(c); }).find("'gae_lambda'"), std::string::npos);
 }
 
+// Once a stack overflow: a file that extends itself, or two that extend each other.
+TEST(Config, AnExtendsCycleIsAnError) {
+  const auto dir = std::filesystem::temp_directory_path() / "ocean_config_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "self.json") << R"({"extends": "self.json"})";
+  std::ofstream(dir / "a.json") << R"({"extends": "b.json"})";
+  std::ofstream(dir / "b.json") << R"({"extends": "a.json"})";
+  for (const char* file : {"self.json", "a.json"}) {
+    const std::string err = error_of([&] { load_config((dir / file).string()); });
+    EXPECT_NE(err.find("'extends' chain longer than 16 files"), std::string::npos) << err;
+  }
+}
+
 }  // namespace
 }  // namespace ocean::bench

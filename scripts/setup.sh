@@ -7,6 +7,12 @@ cd "$(dirname "$0")/.."
 required=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
           libbox2d-dev libbullet-dev)
 optional=(libmujoco-dev libqhull-dev)  # only for the MuJoCo comparison in the benchmarks
+# Only for scripts/sanitize.sh and scripts/fuzz.sh (`setup.sh --sanitizers`: these packages and
+# the required ones, no build): clang, and its sanitizer and libFuzzer runtimes (a Recommends).
+sanitizers=(clang libclang-rt-14-dev)
+if [ "${1:-}" = "--sanitizers" ]; then
+  optional=("${sanitizers[@]}")
+fi
 
 missing() {
   local p
@@ -25,8 +31,9 @@ if [ -n "$need$want" ]; then
   [ -z "$need" ] || apt-get install -y -qq --no-install-recommends $need >/dev/null
   # shellcheck disable=SC2086
   [ -z "$want" ] || apt-get install -y -qq --no-install-recommends $want >/dev/null ||
-    echo "setup: optional MuJoCo packages unavailable; benchmarks run without the comparison" >&2
+    echo "setup: optional packages unavailable: ${want//$'\n'/ }" >&2
 fi
+[ "${1:-}" != "--sanitizers" ] || exit 0
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 if ! cmake --build build -j"$(nproc)" >build/build.log 2>&1; then
