@@ -48,6 +48,9 @@ const char* option_key(LatentFamily f) {
 void check(const LatentBlock& b, const std::string& where) {
   if (b.groups < 1) fail(where + ".groups", "must be >= 1, got " + std::to_string(b.groups));
   if (b.dim < 1) fail(where + ".dim", "must be >= 1, got " + std::to_string(b.dim));
+  if (int64_t(b.groups) * b.dim > kMaxLatentWidth)  // (once a signed overflow in width())
+    fail(where, "groups * dim = " + std::to_string(int64_t(b.groups) * b.dim) + ", more than " +
+                    std::to_string(kMaxLatentWidth));
   if (b.family != LatentFamily::kGaussian && b.dim < 2)
     fail(where + ".dim", std::string("must be >= 2 for family ") + family_name(b.family) +
                              " (a simplex), got " + std::to_string(b.dim));
@@ -97,8 +100,12 @@ int LatentBlock::outputs() const {
 
 LatentSpace::LatentSpace(std::vector<LatentBlock> blocks) : blocks_(std::move(blocks)) {
   if (blocks_.empty()) fail("latent", "no blocks (at least one is needed)");
+  int64_t width = 0;
   for (size_t i = 0; i < blocks_.size(); ++i) {
     check(blocks_[i], "latent[" + std::to_string(i) + "]");
+    width += blocks_[i].width();
+    if (width > kMaxLatentWidth)
+      fail("latent", "the blocks' widths sum to more than " + std::to_string(kMaxLatentWidth));
     output_width_ += blocks_[i].outputs();
     sample_width_ += blocks_[i].width();
   }

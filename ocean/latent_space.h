@@ -76,6 +76,10 @@ struct PosteriorValue {
 inline constexpr double kMinVariance = 1e-7;
 inline constexpr double kMinConcentration = 1e-3;
 
+/// The most numbers a latent sample may have (groups * dim of a block, and all blocks'
+/// widths together): far above any network here, and far from int overflow.
+inline constexpr int kMaxLatentWidth = 1 << 16;
+
 /// A composite latent space: blocks side by side.
 class LatentSpace {
  public:

@@ -73,6 +73,12 @@ TEST(LatentSpace, BadSpecsNameTheField) {
       {R"([3])", "latent[0]: expected an object"},
       {R"({"family": "gaussian"})", "latent: expected a list of blocks"},
       {R"([])", "latent: no blocks"},
+      // Once a signed overflow in groups * dim (UBSan), then a sum of widths past the limit.
+      {R"([{"family": "gaussian", "groups": 65536, "dim": 65536}])",
+       "latent[0]: groups * dim = 4294967296, more than 65536"},
+      {R"([{"family": "gaussian", "groups": 1, "dim": 40000},
+           {"family": "gaussian", "groups": 1, "dim": 40000}])",
+       "latent: the blocks' widths sum to more than 65536"},
   };
   for (const Case& c : cases) {
     try {
