@@ -42,6 +42,25 @@ nlohmann::json saved_config(const Config& c) {
   return j;
 }
 
+// A generator's state field by field: the struct has padding (indeterminate bytes in a file
+// that must be reproducible) and a bool (a byte other than 0 or 1 is undefined behaviour;
+// found by fuzz_checkpoint under UBSan).
+void put_rng(BinaryWriter& w, const Rng& rng) {
+  const Rng::State st = rng.state();
+  for (uint64_t x : st.s) w.put(x);
+  w.put(st.spare);
+  w.put<uint8_t>(st.has_spare ? 1 : 0);
+}
+void get_rng(BinaryReader& r, Rng& rng) {
+  Rng::State st{};
+  for (uint64_t& x : st.s) x = r.get<uint64_t>("generator state");
+  st.spare = r.get<double>("generator state");
+  const auto has_spare = r.get<uint8_t>("generator state");
+  if (has_spare > 1) r.fail("generator state", "bad flag " + std::to_string(has_spare));
+  st.has_spare = has_spare == 1;
+  rng.set_state(st);
+}
+
 }  // namespace
 
 uint64_t checksum(std::string_view bytes) {
@@ -108,7 +127,7 @@ void Trainer::save_checkpoint() const {
   w.put<int64_t>(env_steps_);
   w.put<int64_t>(train_steps_);
   w.put<uint64_t>(env_seeds_);
-  for (const Rng* rng : {&rng_tasks_, &rng_act_, &rng_batch_, &rng_train_}) w.put(rng->state());
+  for (const Rng* rng : {&rng_tasks_, &rng_act_, &rng_batch_, &rng_train_}) put_rng(w, *rng);
   w.put_vector(task_order_);
   agent_->save(w);
   for (const ReplayBuffer& b : rl_) b.save(w);
@@ -149,8 +168,7 @@ void Trainer::load_checkpoint_bytes(std::string_view bytes, const std::string& s
   env_steps_ = r.get<int64_t>("env steps");
   train_steps_ = r.get<int64_t>("train steps");
   env_seeds_ = r.get<uint64_t>("env seeds");
-  for (Rng* rng : {&rng_tasks_, &rng_act_, &rng_batch_, &rng_train_})
-    rng->set_state(r.get<Rng::State>("generator state"));
+  for (Rng* rng : {&rng_tasks_, &rng_act_, &rng_batch_, &rng_train_}) get_rng(r, *rng);
   r.get_vector(task_order_, "task order");
   for (int task : task_order_)
     if (task < 0 || size_t(task) >= task_set_.train.size()) r.fail("task order", "bad task index");

@@ -10,6 +10,7 @@
 #include <sys/resource.h>
 
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -134,6 +135,19 @@ TEST_F(RunFolder, AFlipInTheEmbeddedConfigIsCaught) {
   bytes[bytes.find("\"lr\"") + 1] = '{';
   write(ckpt(), bytes);
   expect_error("checkpoint.bin", "corrupt");
+}
+
+// Found by fuzz_checkpoint (UBSan: a byte of 64 loaded as a bool): the first generator's flag.
+TEST_F(RunFolder, ABadGeneratorFlagIsAnError) {
+  const std::string bytes = read_file(ckpt());
+  std::string payload(unframe_checkpoint(bytes, "x"));
+  uint64_t config_length = 0;
+  std::memcpy(&config_length, payload.data(), 8);
+  const size_t flag = 8 + config_length + 4 + 8 + 8 + 8 + 4 * 8 + 8;
+  ASSERT_LE(uint8_t(payload[flag]), 1);
+  payload[flag] = 64;
+  write(ckpt(), frame_checkpoint(payload));
+  expect_error("checkpoint.bin", "bad flag 64 while reading generator state");
 }
 
 TEST_F(RunFolder, TruncatedCheckpoint) {

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
     for (int m = 0; m < int(Mode::kCount); ++m)
       std::printf("%s %s %ld", m ? "," : "", kModeNames[m], r.by_mode[m]);
     std::printf("\n  non-finite actions: %s\n", r.rejected.c_str());
+    std::fflush(stdout);  // a row as soon as its robot is done (the humanoid takes minutes)
     failures += r.non_finite > 0 || r.rejected.find("NOT REJECTED") != std::string::npos;
   }
   std::printf("%s\n", failures ? "FAILED: a robot left the finite states or took a bad action"

@@ -5,7 +5,8 @@ function(ocean_add_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  if(OCEAN_BUILD_TESTS)  # replays the inputs that once crashed it (fuzz/regressions/NAME)
+  # Replays the inputs that once crashed it (fuzz/regressions/NAME, where it has any).
+  if(OCEAN_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     add_test(NAME ${name}_regressions
              COMMAND ${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   endif()
