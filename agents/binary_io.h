@@ -41,7 +41,9 @@ class BinaryWriter {
   const std::string& bytes() const { return bytes_; }
 
  private:
-  void append(const void* p, size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+  void append(const void* p, size_t n) {
+    if (n > 0) bytes_.append(static_cast<const char*>(p), n);
+  }
   std::string bytes_;
 };
 
@@ -92,6 +94,7 @@ class BinaryReader {
   }
   void take(void* out, size_t n, const char* what) {
     check(n, what);
+    if (n == 0) return;  // an empty vector's data() may be null: memcpy(nullptr, ...) is UB
     std::memcpy(out, p_, n);
     p_ += n;
   }
