@@ -14,6 +14,10 @@ option(OCEAN_NATIVE "Compile with -march=native" ON)
 option(OCEAN_BUILD_TESTS "Build the unit tests" ON)
 option(OCEAN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(OCEAN_WITH_MUJOCO "Benchmark against MuJoCo when libmujoco-dev is installed" ON)
+# Sanitizers (e.g. "address,undefined" or "thread") and libFuzzer targets (fuzz/, clang only);
+# both belong in a build folder of their own (README: Reliability).
+set(OCEAN_SANITIZE "" CACHE STRING "Build everything with -fsanitize=<list> (empty: off)")
+option(OCEAN_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -23,6 +27,24 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(OCEAN_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(OCEAN_SANITIZE OR OCEAN_FUZZ)
+  if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
+    message(FATAL_ERROR "OCEAN_SANITIZE and OCEAN_FUZZ need a build folder other than build/")
+  endif()
+  # -O1: quicker to compile than -O3, and the sanitizers' usual choice.
+  add_compile_options(-O1 -g1 -fno-omit-frame-pointer)  # -g1: line tables, for stack traces
+endif()
+if(OCEAN_SANITIZE)
+  # Every report stops the program (halt_on_error), so a test that triggers one fails.
+  add_compile_options(-fsanitize=${OCEAN_SANITIZE} -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${OCEAN_SANITIZE})
+endif()
+if(OCEAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OCEAN_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer, in every library
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -55,5 +77,12 @@ add_subdirectory(tasks)
 add_subdirectory(ocean)
 add_subdirectory(baselines)
 add_subdirectory(bench)
-add_subdirectory(python)  # the Python package, when pybind11 and NumPy are found
+if(NOT OCEAN_SANITIZE AND NOT OCEAN_FUZZ)
+  # The Python package, when pybind11 and NumPy are found; not in sanitized builds, whose
+  # runtime the interpreter would have to preload.
+  add_subdirectory(python)
+endif()
+if(OCEAN_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 

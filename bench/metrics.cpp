@@ -85,15 +85,32 @@ std::vector<Row> read_metrics_csv(const std::string& path) {
   return rows;
 }
 
+namespace {
+// The rows of timing.csv for iterations 1..last, in order; an unreadable file or row gives
+// fewer rows (timing is wall clock, informative only, and not checkpointed).
+std::vector<Row> timing_rows(const std::string& path, size_t last) {
+  std::vector<Row> rows;
+  try {
+    for (Row& r : read_metrics_csv(path)) {
+      const auto it = r.find("iteration");
+      if (rows.size() == last || it == r.end() || it->second != double(rows.size() + 1)) break;
+      rows.push_back(std::move(r));
+    }
+  } catch (const std::runtime_error&) {
+  }
+  return rows;
+}
+}  // namespace
+
 void MetricsLog::append(const Row& metrics, const Row& timing) {
   metrics_.push_back(metrics);
   timing_.push_back(timing);
   write();
 }
 
-void MetricsLog::restore(std::vector<Row> metrics, std::vector<Row> timing) {
+void MetricsLog::restore(std::vector<Row> metrics) {
   metrics_ = std::move(metrics);
-  timing_ = std::move(timing);
+  timing_ = timing_rows(dir_ + "/timing.csv", metrics_.size());
 }
 
 void MetricsLog::write() const {

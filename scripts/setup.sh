@@ -11,6 +11,12 @@ required=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchm
 # libmujoco-dev, libqhull-dev: only for the MuJoCo comparison in the benchmarks;
 # librsvg2-bin: rsvg-convert, with which `ocean report` also writes its plots as PNG.
 optional=(libmujoco-dev libqhull-dev librsvg2-bin)
+# Only for scripts/sanitize.sh and scripts/fuzz.sh (`setup.sh --sanitizers`: these packages and
+# the required ones, no build): clang, and its sanitizer and libFuzzer runtimes (a Recommends).
+sanitizers=(clang libclang-rt-14-dev)
+if [ "${1:-}" = "--sanitizers" ]; then
+  optional=("${sanitizers[@]}")
+fi
 
 missing() {
   local p
@@ -29,8 +35,9 @@ if [ -n "$need$want" ]; then
   [ -z "$need" ] || apt-get install -y -qq --no-install-recommends $need >/dev/null
   # shellcheck disable=SC2086
   [ -z "$want" ] || apt-get install -y -qq --no-install-recommends $want >/dev/null ||
-    echo "setup: optional packages unavailable; benchmarks run without the MuJoCo comparison, reports without PNG" >&2
+    echo "setup: optional packages unavailable: ${want//$'\n'/ }" >&2
 fi
+[ "${1:-}" != "--sanitizers" ] || exit 0
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 if ! cmake --build build -j"$(nproc)" >build/build.log 2>&1; then
