@@ -1,36 +1,47 @@
 #!/usr/bin/env bash
-# Plot and README.md of one family's calibration from its saved files (run.sh calls it last):
-#   bash results/calibration/readme.sh OUT PRESET N   (N: the 1x budget in iterations, 0: none)
+# Plot, table and README.md of one family's calibration from its saved runs (run.sh calls it last):
+#   bash results/calibration/readme.sh OUT SPEC N   (N: the 1x budget in iterations, 0: none)
+# The oracle at 1x and 4x is a prefix of its long run (a run is deterministic for its seed and
+# nothing in it depends on num_iterations): prefix/oracle-1x and prefix/oracle-4x are run folders
+# with the long run's config (num_iterations = N, 4N) and its metrics up to that iteration.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-OUT=$1 PRESET=$2 N=$3
-R=$OUT/runs
-FAMILY=$(python3 -c "import json; print(json.load(open('$R/oracle-s0.config.json'))['task'])")
-LAST=$(python3 -c "import json; print(json.load(open('$R/oracle-s0.config.json'))['num_iterations'])")
-GROUPS_ARGS=(--group "oracle, whole run ($LAST iterations)=$R/oracle-s0.csv")
-prefix() {  # SCALE NAME: the oracle's rows up to SCALE * N iterations (a run of that budget)
-  python3 - "$R" "$(( $1 * N ))" > "$R/oracle-$2-s0.csv" <<'PY'
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1] + "/oracle-s0.csv")))
-w = csv.DictWriter(sys.stdout, rows[0].keys(), lineterminator="\n")
-w.writeheader()
-w.writerows(r for r in rows if int(float(r["iteration"])) <= int(sys.argv[2]))
+OCEAN=${OCEAN:-./build/bench/ocean}
+OUT=$1 SPEC=$2 N=$3
+R=$OUT/sweep/runs
+PRESET=$(dirname "$SPEC")/$(python3 -c "import json; print(json.load(open('$SPEC'))['preset'])")
+PRESET=$(realpath --relative-to=. "$PRESET")
+FAMILY=$(python3 -c "import json; print(json.load(open('$R/run-oracle/config.json'))['task'])")
+RUNS=("$R/run-oracle")
+prefix() {  # SCALE: the oracle's rows up to SCALE * N iterations, as a run of that budget
+  local dir=$OUT/prefix/oracle-$1x
+  mkdir -p "$dir"
+  python3 - "$R/run-oracle" "$dir" "$(( $1 * N ))" <<'PY'
+import csv, json, sys
+src, dst, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+config = json.load(open(src + "/config.json"))
+config["num_iterations"] = n
+json.dump(config, open(dst + "/config.json", "w"), indent=2)
+rows = list(csv.DictReader(open(src + "/metrics.csv")))
+with open(dst + "/metrics.csv", "w") as out:
+    w = csv.DictWriter(out, rows[0].keys(), lineterminator="\n")
+    w.writeheader()
+    w.writerows(r for r in rows if int(float(r["iteration"])) <= n)
 PY
-  GROUPS_ARGS+=(--group "oracle $2 ($(( $1 * N )) iterations)=$R/oracle-$2-s0.csv")
+  RUNS+=("$dir")
 }
 if (( N > 0 )); then
-  prefix 4 4x
-  prefix 1 1x
+  prefix 4
+  prefix 1
 fi
-if [[ -f "$R/sac-s0.csv" ]]; then GROUPS_ARGS+=(--group "sac 1x=$R/sac-s0.csv"); fi
-GROUPS_ARGS+=(--group "standing still=$R/still-s0.csv")
-python3 results/plot.py "${GROUPS_ARGS[@]}" --metric test_return \
-  --title "$FAMILY, 500-step episodes: test return, seed 0" \
-  --svg "$OUT/test_return.svg" --table "$OUT/table_plot.md"
+if [[ -d "$R/run-sac" ]]; then RUNS+=("$R/run-sac"); fi
+RUNS+=("$R/run-still")
+"$OCEAN" report "${RUNS[@]}" --by agent,num_iterations --out "$OUT" \
+  --title "$FAMILY, 500-step episodes: test return, seed 0" > /dev/null
 rows() { python3 - "$@" <<'PY'
 import csv, sys
 for path in sys.argv[1:]:
-    r = [x for x in csv.DictReader(open(path)) if x["test_return"]]
+    r = [x for x in csv.DictReader(open(path + "/metrics.csv")) if x["test_return"]]
     print(path, "final test_return", r[-1]["test_return"], "at iteration", r[-1]["iteration"],
           "train_steps", r[-1]["train_steps"], "env_steps", r[-1]["env_steps"])
 PY
@@ -38,7 +49,17 @@ PY
 {
   echo "# Calibration of the reduced scale: $FAMILY (issue 14)"
   echo
-  echo "Made by \`results/calibration/run.sh\` (FAMILY=$FAMILY), one run at a time, one core each:"
+  echo "Made by \`FAMILY=$FAMILY bash results/calibration/run.sh\`: \`ocean sweep $SPEC\` (the runs"
+  echo "are \`sweep/runs/run-NAME/\`, each with its config, tasks, metrics and logs, one at a time,"
+  echo "one core each), then \`calibrate.py\`, \`timing.py\` and \`ocean report\` (\`readme.sh\`):"
+  echo
+  echo '```json'
+  cat "$SPEC"
+  echo '```'
+  echo
+  echo "The runs were made before the sweep existed, by the grid runner it replaced, with these"
+  echo "commands (\`logs/commands.txt\`); \`ocean sweep\` checks each run folder's config against the"
+  echo "spec and skips the finished runs:"
   echo
   sed 's/^/    /' "$OUT/logs/commands.txt"
   echo
@@ -52,14 +73,13 @@ PY
   echo
   sed 's/^/    /' "$OUT/logs/calibrate.txt"
   echo
-  echo "## Final test returns (\`runs/*.csv\`)"
+  echo "## Final test returns (\`metrics.csv\`; \`prefix/oracle-Kx\`: the oracle's run up to K times the budget)"
   echo
-  rows $(ls "$R"/oracle-1x-s0.csv "$R"/oracle-4x-s0.csv "$R"/oracle-s0.csv "$R"/sac-s0.csv "$R"/still-s0.csv 2>/dev/null) \
-    | sed 's/^/    /'
+  rows "${RUNS[@]}" | sed 's/^/    /'
   echo
   echo "![test return vs env steps](test_return.svg)"
   echo
-  cat "$OUT/table_plot.md"
+  cat "$OUT/test_return.md"
   echo
   if [[ -f "$OUT/logs/timing.txt" ]]; then
     echo "## Time per run at 1x (\`timing.py\` on short runs of the same keys)"
@@ -71,8 +91,9 @@ PY
   echo
   { lscpu | grep -m1 'Model name' | sed 's/  */ /g'
     echo "cores: $(nproc); one run at a time, threads=1; the machine was shared with other jobs (builds, tests, other helpers' runs), so wall times are inflated"
-    echo "ocean binary built from git $(git log -1 --format=%h -- '*.cpp' '*.h' '*.cmake' CMakeLists.txt) (the last commit that changed its sources)"
-    cat "$OUT/logs/"*.time 2>/dev/null; } | sed 's/^/    /'
+    if [[ -f "$OUT/logs/binary.txt" ]]; then cat "$OUT/logs/binary.txt"  # the saved runs' binary
+    else echo "ocean binary built from git $(git log -1 --format=%h -- '*.cpp' '*.h' '*.cmake' CMakeLists.txt) (the last commit that changed its sources)"; fi
+    cat "$OUT/logs/"*.time "$OUT/sweep/sweep_log.txt" 2>/dev/null || true; } | sed 's/^/    /'
   echo
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi
 } > "$OUT/README.md"
