@@ -95,7 +95,7 @@ echo "slurm up: node $host, $(nproc) cpus, ports $port-$(( port + 1 ))"
 # ---- a 4-run sweep through sbatch; array task 0 is killed part-way ----
 cat > "$T/spec.json" <<SPEC
 {"preset": "$PRESETS/tiny-point-robot.json", "dir": "sweep", "name": "slurm-test",
- "overrides": {"num_iterations": 150, "checkpoint_every": 10},
+ "overrides": {"num_iterations": 1500, "checkpoint_every": 10},
  "axes": {"seed": [1, 2, 3, 4]},
  "slurm": {"time": "00:10:00", "mem": "500M"}}
 SPEC
@@ -109,10 +109,12 @@ echo "$out"
 JOBS=$(sed -n 's/.*submitted job \([0-9]*\).*/\1/p' <<< "$out")
 [[ -n $JOBS ]] || fail "no job id in: $out"
 grep -q "$T" "$S/sweep.sbatch" && fail "the array script holds this machine's path"
-for _ in $(seq 120); do
+# 1500 iterations take seconds even on a quiet machine (150 finished before a 0.5 s poll saw
+# them), so the kill lands part-way.
+for _ in $(seq 1200); do
   rows=$( { wc -l < "$S/runs/seed-1/metrics.csv"; } 2>/dev/null || echo 0)
   (( rows > 20 )) && break
-  sleep 0.5
+  sleep 0.1
 done
 (( rows > 20 )) || fail "run seed-1 made no progress"
 scancel "${JOBS}_0"
