@@ -134,7 +134,9 @@ void Trainer::save_checkpoint() const {
   for (const ReplayBuffer& b : enc_) b.save(w);
   // Only the deterministic metrics: the checkpoint of a resumed run equals an uninterrupted
   // run's byte for byte (timing.csv keeps the wall-clock rows).
-  w.put_string(nlohmann::json(log_->metrics()).dump());
+  nlohmann::json history = nlohmann::json::array();
+  for (const Row& row : log_->metrics()) history.push_back(row_to_json(row));
+  w.put_string(history.dump());
   write_checkpoint(config_.run_dir + "/checkpoint.bin", w.bytes());
 }
 
@@ -177,11 +179,13 @@ void Trainer::load_checkpoint_bytes(std::string_view bytes, const std::string& s
   for (ReplayBuffer& b : enc_) b.load(r);
   const nlohmann::json history = parse("metrics history");
   if (!r.done()) r.fail("the end", "bytes left over");
+  if (!history.is_array()) r.fail("metrics history", "not a list of rows");
   std::vector<Row> metrics;
   try {
-    metrics = history.get<std::vector<Row>>();
-  } catch (const nlohmann::json::exception& e) {
-    r.fail("metrics history", std::string("not a list of rows (") + e.what() + ")");
+    for (const nlohmann::json& row : history) metrics.push_back(row_from_json(row));
+  } catch (const std::invalid_argument& e) {
+    r.fail("metrics history", std::string("row ") + std::to_string(metrics.size() + 1) + ": " +
+                                  e.what());
   }
   if (iteration_ < 0 || metrics.size() != size_t(iteration_))
     r.fail("metrics history", std::to_string(metrics.size()) + " rows for iteration " +

@@ -9,9 +9,11 @@ ocean_add_test(metrics_test ${CMAKE_CURRENT_LIST_DIR}/metrics_test.cpp ocean_har
 ocean_add_test(config_test ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp ocean_harness)
 ocean_add_test(checkpoint_test ${CMAKE_CURRENT_LIST_DIR}/checkpoint_test.cpp ocean_harness)
 ocean_add_test(trainer_test ${CMAKE_CURRENT_LIST_DIR}/trainer_test.cpp ocean_harness)
-ocean_add_test(on_policy_test ${CMAKE_CURRENT_LIST_DIR}/on_policy_test.cpp ocean_harness)
+ocean_add_test(on_policy_test ${CMAKE_CURRENT_LIST_DIR}/on_policy_test.cpp
+               SLOW_TESTS OnPolicy.Rl2Learns* ocean_harness)
 ocean_add_test(ocean_vs_pearl_test ${CMAKE_CURRENT_LIST_DIR}/ocean_vs_pearl_test.cpp SLOW ocean_harness)
-ocean_add_test(references_test ${CMAKE_CURRENT_LIST_DIR}/references_test.cpp ocean_harness)
+ocean_add_test(references_test ${CMAKE_CURRENT_LIST_DIR}/references_test.cpp
+               SLOW_TESTS References.OracleBeatsPlainSac ocean_harness)
 foreach(t IN ITEMS config_test ocean_vs_pearl_test on_policy_test references_test)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE OCEAN_PRESETS_DIR="${PROJECT_SOURCE_DIR}/results/presets")

@@ -24,6 +24,30 @@ std::string format_value(double v) {
   return buf;
 }
 
+nlohmann::json row_to_json(const Row& row) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : row)
+    j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(format_value(v));
+  return j;
+}
+
+Row row_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw std::invalid_argument("a row is not an object");
+  Row row;
+  for (const auto& [k, v] : j.items()) {
+    if (v.is_number()) {
+      row[k] = v.get<double>();
+    } else if (v == "nan" || v == "inf" || v == "-inf") {
+      const std::string s = v.get<std::string>();
+      row[k] = s == "nan" ? std::nan("") : s == "inf" ? HUGE_VAL : -HUGE_VAL;
+    } else {
+      throw std::invalid_argument("'" + k + "' is " + v.dump(-1).substr(0, 40) +
+                                  ", not a number, \"nan\", \"inf\" or \"-inf\"");
+    }
+  }
+  return row;
+}
+
 namespace {
 
 void write_csv(const std::string& path, const std::vector<Row>& rows) {
@@ -117,12 +141,7 @@ void MetricsLog::write() const {
   write_csv(dir_ + "/metrics.csv", metrics_);
   write_csv(dir_ + "/timing.csv", timing_);
   nn::write_file_atomic(dir_ + "/metrics.jsonl", [&](std::ostream& out) {
-    for (const Row& r : metrics_) {
-      nlohmann::json j = nlohmann::json::object();
-      for (const auto& [k, v] : r)
-        j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(format_value(v));
-      out << j.dump() << "\n";
-    }
+    for (const Row& r : metrics_) out << row_to_json(r).dump() << "\n";
   });
 }
 

@@ -4,6 +4,7 @@
 // run's byte for byte; timing.csv holds wall-clock figures (time split, steps/s), which don't.
 
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,12 @@ class MetricsLog {
 /// Reads a metrics.csv or timing.csv written by MetricsLog: one Row per line, an empty field
 /// left out of its row. Throws std::runtime_error naming the file when it is missing or malformed.
 std::vector<Row> read_metrics_csv(const std::string& path);
+
+/// A row as JSON (metrics.jsonl, a checkpoint's metrics history): finite values as numbers,
+/// the others as the strings "nan", "inf" and "-inf" (JSON has no numbers for them).
+nlohmann::json row_to_json(const Row& row);
+/// The inverse of row_to_json; throws std::invalid_argument naming the key of any other value.
+Row row_from_json(const nlohmann::json& j);
 
 /// Formats a value for CSV: shortest exact form for doubles ("%.17g"), integers as integers.
 std::string format_value(double v);

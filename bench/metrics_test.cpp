@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace ocean::bench {
 namespace {
@@ -40,6 +41,27 @@ TEST(MetricsLog, MalformedFileIsAnErrorNamingFileAndLine) {
     EXPECT_NE(std::string(e.what()).find(path + ": line 3"), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_metrics_csv(path + ".missing"), std::runtime_error);
+}
+
+// A checkpoint keeps its metrics history as JSON rows: a NaN or an infinity must come back as
+// itself (as a plain JSON dump it became null, and the checkpoint no longer loaded).
+TEST(RowJson, NonFiniteValuesRoundTrip) {
+  const Row row = {{"a", -1.5}, {"b", std::nan("")}, {"c", HUGE_VAL}, {"d", -HUGE_VAL}};
+  const nlohmann::json j = nlohmann::json::parse(row_to_json(row).dump());
+  EXPECT_EQ(j["b"], "nan");
+  const Row back = row_from_json(j);
+  EXPECT_EQ(back.at("a"), -1.5);
+  EXPECT_TRUE(std::isnan(back.at("b")));
+  EXPECT_EQ(back.at("c"), HUGE_VAL);
+  EXPECT_EQ(back.at("d"), -HUGE_VAL);
+  EXPECT_EQ(row_to_json({{"x", 0.1}}).dump(), nlohmann::json(Row{{"x", 0.1}}).dump());
+  try {
+    row_from_json(nlohmann::json::parse(R"({"a": 1, "kl": null})"));
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'kl' is null"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(row_from_json(nlohmann::json::array()), std::invalid_argument);
 }
 
 }  // namespace

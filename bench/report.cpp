@@ -360,7 +360,12 @@ int report_command(std::span<char*> args) {
     return kUsageError;
   }
   try {
-    const std::vector<ReportRun> runs = load_runs(paths);
+    std::vector<ReportRun> runs = load_runs(paths);
+    // A sweep still under way: its runs with no rows yet are left out, and said so.
+    const auto empty = std::erase_if(runs, [](const ReportRun& r) { return r.metrics.empty(); });
+    if (empty > 0)
+      std::fprintf(stderr, "ocean report: %zu run%s with no rows yet left out\n", size_t(empty),
+                   empty == 1 ? "" : "s");
     const std::vector<ReportGroup> groups = group_runs(runs, options);
     if (groups.empty())
       throw std::invalid_argument("no run has an evaluation of '" + options.metric + "' yet");

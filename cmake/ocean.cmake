@@ -1,16 +1,25 @@
-# ocean_add_test(NAME SOURCE [SLOW] LIBS...): one source file, one test executable, registered
-# with ctest. SLOW labels its tests `slow` (learning tests): the default suite runs them, the
-# sanitized suite (scripts/sanitize.sh) leaves them out with `ctest -LE slow`.
+# ocean_add_test(NAME SOURCE [SLOW] [SLOW_TESTS FILTER] LIBS...): one source file, one test
+# executable, registered with ctest. SLOW labels all its tests `slow`, SLOW_TESTS only those its
+# gtest filter names (e.g. `Suite.Learns*:Suite.Beats*`): learning tests, which the default suite
+# runs and the sanitized suite (scripts/sanitize.sh) leaves out with `ctest -LE slow`.
 function(ocean_add_test name source)
   if(NOT OCEAN_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(PARSE_ARGV 2 arg "SLOW" "" "")
+  cmake_parse_arguments(PARSE_ARGV 2 arg "SLOW" "SLOW_TESTS" "")
   set(labels "")
   if(arg_SLOW)
     set(labels slow)
   endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "${labels}")
+  set(common DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(arg_SLOW_TESTS)
+    gtest_discover_tests(${name} TEST_FILTER "-${arg_SLOW_TESTS}" TEST_LIST ${name}_fast
+                         ${common} LABELS "${labels}")
+    gtest_discover_tests(${name} TEST_FILTER "${arg_SLOW_TESTS}" TEST_LIST ${name}_slow
+                         ${common} LABELS slow)
+  else()
+    gtest_discover_tests(${name} ${common} LABELS "${labels}")
+  endif()
 endfunction()

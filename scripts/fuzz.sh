@@ -49,10 +49,10 @@ for f in "$work"/latent-* "$work"/local_latent-*; do [ -e "$f" ] && seed fuzz_la
 echo '[{"family":"dirichlet","groups":2,"dim":3},{"family":"gaussian","groups":1,"dim":5,"prior_var":2}]' >"$work/l.json"
 seed fuzz_latent "$work/l.json"
 run="$work/run"
-$B/bench/ocean train fuzz/checkpoint_run.json run_dir="$run" >/dev/null 2>&1
+$B/bench/ocean train fuzz/checkpoint_run.json run_dir="$run" >/dev/null
 for t in point-robot cheetah-multi-vel humanoid-multi-direc; do
   $B/bench/ocean train fuzz/checkpoint_run.json task="$t" 'task_params={"train_tasks":2,"test_tasks":1}' \
-    num_iterations=0 run_dir="$work/tasks-$t" >/dev/null 2>&1
+    max_path_length=1000 num_iterations=0 run_dir="$work/tasks-$t" >/dev/null
   seed fuzz_tasks "$work/tasks-$t/tasks.json"
 done
 seed fuzz_tasks "$run/tasks.json"
