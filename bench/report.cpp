@@ -1,6 +1,7 @@
 #include "bench/report.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -181,6 +182,25 @@ std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
   return groups;
 }
 
+std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b) {
+  auto by_seed = [](const ReportGroup& g) {
+    std::map<std::string, size_t> at;
+    for (size_t i = 0; i < g.runs.size(); ++i)
+      at[g.runs[i]->config.value("seed", Json()).dump()] = i;
+    return at.size() == g.runs.size() ? at : std::map<std::string, size_t>{};
+  };
+  const auto sa = by_seed(a), sb = by_seed(b);
+  std::array<std::vector<double>, 2> d;
+  if (sa.empty() || sa.size() != sb.size()) return d;
+  for (const auto& [seed, i] : sa) {
+    const auto j = sb.find(seed);
+    if (j == sb.end()) return {};
+    d[0].push_back(a.final_values[i] - b.final_values[j->second]);
+    d[1].push_back(a.last10[i] - b.last10[j->second]);
+  }
+  return d;
+}
+
 std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options) {
   std::ostringstream md;
   Rng rng(2020);  // fixed: the same runs give the same report
@@ -221,6 +241,13 @@ std::string report_markdown(const std::vector<ReportGroup>& groups, const Report
        << interval(bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel,
                                              options.resamples, rng))
        << ".\n";
+    const auto paired = paired_by_seed(*ab[0], *ab[1]);
+    if (!paired[0].empty())
+      md << "\nPaired by seed (" << paired[0].size() << " seeds; a seed's runs share its task "
+         << "set): " << diff[0] << " - " << diff[1] << " final " << fmt(mean(paired[0])) << " "
+         << interval(bootstrap_mean(paired[0], kLevel, options.resamples, rng)) << ", last-10 "
+         << fmt(mean(paired[1])) << " "
+         << interval(bootstrap_mean(paired[1], kLevel, options.resamples, rng)) << ".\n";
   }
   std::string unfinished;
   for (const ReportGroup& g : groups)

@@ -5,6 +5,7 @@
 // difference between two groups with its interval; an SVG of the mean curves with interval
 // bands (and a PNG when rsvg-convert is on PATH). Reads run folders, never writes into them.
 
+#include <array>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -45,7 +46,10 @@ struct ReportGroup {
 /// The runs grouped by `options.by` (in order of first appearance).
 std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
                                     const ReportOptions& options);
-/// The Markdown report (tables, difference, unfinished runs).
+/// Per seed that both groups ran exactly once (the same seed gives the same task set): a's
+/// final values minus b's, and the same of the last-10 means; empty unless the seeds match.
+std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b);
+/// The Markdown report (tables, difference, paired difference, unfinished runs).
 std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options);
 /// The SVG plot: per group the mean over seeds against env_steps, with a 95% bootstrap band.
 std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptions& options);

@@ -62,6 +62,14 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
   EXPECT_NE(md.find("20.00 (0), 21.00 (1), 22.00 (2)"), std::string::npos) << md;
   EXPECT_NE(md.find("Difference ocean - pearl"), std::string::npos) << md;
   EXPECT_NE(md.find("final 10.00 ["), std::string::npos) << md;  // 21 - 11
+  // Paired by seed every difference is 10 (final) and 15 + s - (1 + s / 10) (last-10).
+  const auto paired = paired_by_seed(groups[0], groups[1]);
+  EXPECT_EQ(paired[0], (std::vector<double>{10, 10, 10}));
+  EXPECT_NEAR(paired[1][2], 17 - 1.2, 1e-12);
+  EXPECT_NE(md.find("Paired by seed (3 seeds; a seed's runs share its task set): ocean - pearl "
+                    "final 10.00 [10.00, 10.00]"),
+            std::string::npos)
+      << md;
   EXPECT_EQ(md.find("Unfinished"), std::string::npos) << md;
 
   const std::string svg = report_svg(groups, options);
