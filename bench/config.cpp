@@ -145,7 +145,7 @@ Json read_json_file(const std::string& path) {
   if (!in) throw std::invalid_argument(path + ": cannot open config");
   try {
     return Json::parse(in);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
 }
@@ -184,7 +184,7 @@ void apply_override(Config& config, const std::string& assignment) {
   } else {
     try {
       v = Json::parse(text);
-    } catch (const Json::parse_error&) {
+    } catch (const Json::exception&) {  // parse_error, or out_of_range for 1e999
       throw std::invalid_argument("config key '" + key + "': cannot parse value '" + text + "'");
     }
   }

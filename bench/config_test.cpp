@@ -135,6 +135,14 @@ TEST(Config, LoadsFilesWithExtends) {
   const std::string err = error_of([&] { load_config((dir / "typo.json").string()); });
   EXPECT_NE(err.find("typo.json"), std::string::npos) << err;
   EXPECT_NE(err.find("'sede'"), std::string::npos) << err;
+  // A number past double is nlohmann's out_of_range, not a parse_error (fuzz_config: it ended
+  // the program); it is an error naming the file, and an override naming the key.
+  std::ofstream(dir / "huge.json") << R"({"gamma": 1e999})";
+  const std::string huge = error_of([&] { load_config((dir / "huge.json").string()); });
+  EXPECT_NE(huge.find("huge.json: invalid JSON"), std::string::npos) << huge;
+  Config c2;
+  const std::string over = error_of([&] { apply_override(c2, "gamma=1e999"); });
+  EXPECT_NE(over.find("'gamma': cannot parse value '1e999'"), std::string::npos) << over;
   EXPECT_NE(help().find("kl_lambda"), std::string::npos);
 }
 

@@ -44,7 +44,7 @@ ReportRun read_run(const fs::path& dir, const Json& labels) {
   if (!in) throw std::invalid_argument(r.dir + ": no config.json");
   try {
     r.config = Json::parse(in);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument((dir / "config.json").string() + ": invalid JSON: " + e.what());
   }
   if (fs::exists(dir / "metrics.csv")) r.metrics = read_metrics_csv((dir / "metrics.csv").string());

@@ -476,7 +476,7 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
   OrderedJson spec;
   try {
     spec = OrderedJson::parse(in);
-  } catch (const OrderedJson::parse_error& e) {
+  } catch (const OrderedJson::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
   if (!spec.is_object()) throw std::invalid_argument(path + ": a sweep spec is a JSON object");
@@ -602,7 +602,7 @@ Sweep open_sweep(const std::string& dir) {
   Json j;
   try {
     j = Json::parse(in);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument(file.string() + ": invalid JSON: " + e.what());
   }
   Sweep s;

@@ -1,6 +1,7 @@
 #include "tasks/task.h"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace ocean::tasks {
@@ -70,7 +71,16 @@ void from_json(const nlohmann::json& j, Task& task) {
     task.family = j.at("family").get<std::string>();
     task.params = j.at("params");
     task.goals = j.at("goals").get<std::vector<std::vector<double>>>();
-    task.switch_steps = j.at("switch_steps").get<std::vector<int>>();
+    task.switch_steps.clear();
+    for (const nlohmann::json& step : j.at("switch_steps")) {
+      // get<int> of a float (or of an integer past int) is a cast out of range: undefined.
+      const bool in_range = step.is_number_unsigned()
+                                ? step.get<uint64_t>() <= uint64_t(INT32_MAX)
+                                : step.is_number_integer() && step.get<int64_t>() >= INT32_MIN &&
+                                      step.get<int64_t>() <= INT32_MAX;
+      if (!in_range) bad_json("\"switch_steps\" must be integers, got " + step.dump());
+      task.switch_steps.push_back(step.get<int>());
+    }
   } catch (const nlohmann::json::exception& e) {
     bad_json(e.what());
   }

@@ -67,6 +67,19 @@ TEST(Task, FromJsonNamesUnknownAndMissingKeys) {
   j = three_stage();
   j["goals"] = "no";
   EXPECT_THROW(j.get<Task>(), std::invalid_argument);
+  // A switch step must be an int: a float (fuzz_tasks found 1.75e38, whose cast to int is
+  // undefined) or an integer past int is an error naming it.
+  for (const char* step : {"1.75552e+38", "5.5", "18446744073709551615", "-9223372036854775808"}) {
+    j = three_stage();
+    j["switch_steps"][0] = nlohmann::json::parse(step);
+    try {
+      j.get<Task>();
+      FAIL() << step;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("\"switch_steps\" must be integers"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace
