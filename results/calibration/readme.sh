@@ -57,12 +57,19 @@ PY
   cat "$SPEC"
   echo '```'
   echo
-  echo "The runs were made before the sweep existed, by the grid runner it replaced, with these"
-  echo "commands (\`logs/commands.txt\`); \`ocean sweep\` checks each run folder's config against the"
-  echo "spec and skips the finished runs:"
-  echo
-  sed 's/^/    /' "$OUT/logs/commands.txt"
-  echo
+  if [[ -f "$OUT/logs/commands.txt" ]]; then
+    echo "The runs were made before the sweep existed, by the grid runner it replaced, with these"
+    echo "commands (\`logs/commands.txt\`); \`ocean sweep\` checks each run folder's config against the"
+    echo "spec and skips the finished runs:"
+    echo
+    sed 's/^/    /' "$OUT/logs/commands.txt"
+    echo
+  else
+    echo "Machine and wall time (\`sweep/sweep_log.txt\`):"
+    echo
+    sed 's/^/    /' "$OUT/sweep/sweep_log.txt"
+    echo
+  fi
   echo "Preset \`$PRESET\` (the oracle's long run; 1x is \`num_iterations=$N\`, 4x four times that):"
   echo
   echo '```json'
