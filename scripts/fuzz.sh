@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_config fuzz_latent fuzz_tasks fuzz_checkpoint)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_config fuzz_latent fuzz_tasks fuzz_checkpoint fuzz_sweep)
 B=build-asan
 if [ "$build" = 1 ]; then
   cmake -S . -B $B -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
@@ -60,6 +60,26 @@ seed fuzz_tasks "$run/tasks.json"
 { printf '\x01'; tail -c +30 "$run/checkpoint.bin"; } >"$work/payload.bin"
 seed fuzz_checkpoint "$work/raw.bin"
 seed fuzz_checkpoint "$work/payload.bin"
+# Sweep specs: each of the repository's, naming preset.json, which holds one of its runs'
+# config.json (a whole config, no `extends`) or else its preset file as it is.
+mkdir -p "$work/fuzz_sweep"
+python3 - "$work/fuzz_sweep" <<'PY'
+import glob, json, os, sys
+specs = [p for p in glob.glob("results/**/*.json", recursive=True)
+         if "/sweep/" not in p and "/presets/" not in p and "/prefix/" not in p]
+for i, p in enumerate(sorted(specs)):
+    try:
+        spec = json.load(open(p))
+    except ValueError:
+        continue
+    if not isinstance(spec, dict) or "axes" not in spec or "preset" not in spec:
+        continue
+    preset = os.path.join(os.path.dirname(p), spec["preset"])
+    runs = sorted(glob.glob(os.path.join(os.path.dirname(p), spec.get("dir", "sweep"), "runs", "*", "config.json")))
+    body = open(runs[0] if runs else preset).read()
+    spec["preset"] = "preset.json"
+    open(f"{sys.argv[1]}/spec-{i}.txt", "w").write(json.dumps(spec, indent=1) + "\n----\n" + body)
+PY
 
 status=0
 printf "%-16s %12s %9s %7s %8s\n" target executions seconds corpus crashes
