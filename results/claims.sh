@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Issue 14: the paper's claims at the calibrated reduced scale (budgets: results/calibration/),
+# one sweep per claim and task, in the order of value (Cheetah-Multi-Vel, Cheetah-Multi-Direc,
+# the point-robot table); each folder's README has the spec, machine and wall time, the table
+# with 95% bootstrap intervals, the curves (the oracle and both floors on them) and the verdicts
+# (`results/claim.py` says how a verdict is read off the paired difference). JOBS runs at a
+# time (default 2, one thread each). A killed run resumes from its checkpoint.
+#   bash results/claims.sh                 # run what is missing, then report
+#   bash results/claims.sh --report-only   # rebuild the READMEs from the saved runs
+set -euo pipefail
+cd "$(dirname "$0")/.."
+flag=(--jobs "${JOBS:-2}")
+if [[ "${1:-}" == --report-only ]]; then flag=(--report-only); fi
+claim() { python3 results/claim.py "$@" "${flag[@]}"; }
+MAIN=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
+      'rl2>pearl')
+claim results/main_figure/cheetah-multi-vel \
+  "Main figure, Cheetah-Multi-Vel(-1, 3), calibrated budget (65 iterations, 26,000 updates)" "${MAIN[@]}"
+claim results/main_figure/cheetah-multi-direc \
+  "Main figure, Cheetah-Multi-Direc, calibrated budget (15 iterations, 6,000 updates)" "${MAIN[@]}"
+claim results/main_figure/cheetah-multi-direc-4x \
+  "Main figure, Cheetah-Multi-Direc, 4x the calibrated budget (60 iterations, 24,000 updates)" "${MAIN[@]}"
+claim results/point_robot_table \
+  "Point-robot table: sparse, goal angle pi Beta(0.2, 0.2), 6 latent numbers, calibrated budget (80 iterations, 20,000 updates)" \
+  'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
+python3 results/run_minutes.py results/main_figure/*/sweep results/point_robot_table/sweep \
+  > results/compute.md
+echo "wrote results/compute.md"
