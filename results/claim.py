@@ -99,7 +99,7 @@ def main():
     if "--report-only" not in flags:
         subprocess.run([OCEAN, "sweep", spec, "--jobs", jobs], cwd=ROOT, check=True)
     scratch = os.path.join("/tmp", f"claim_{os.getpid()}")
-    md = report(sweep, folder, title=f"{title}: test return (95% bootstrap band)")
+    md = report(sweep, folder, title=f"{title}: test return")
     rows = groups_of(md)
     results = []
     for claim in claims:

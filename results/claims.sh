@@ -15,13 +15,13 @@ claim() { python3 results/claim.py "$@" "${flag[@]}"; }
 MAIN=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
       'rl2>pearl')
 claim results/main_figure/cheetah-multi-vel \
-  "Main figure, Cheetah-Multi-Vel(-1, 3), calibrated budget (65 iterations, 26,000 updates)" "${MAIN[@]}"
+  "Cheetah-Multi-Vel(-1, 3), 1x budget (65 its, 26,000 updates)" "${MAIN[@]}"
 claim results/main_figure/cheetah-multi-direc \
-  "Main figure, Cheetah-Multi-Direc, calibrated budget (15 iterations, 6,000 updates)" "${MAIN[@]}"
+  "Cheetah-Multi-Direc, 1x budget (15 its, 6,000 updates)" "${MAIN[@]}"
 claim results/main_figure/cheetah-multi-direc-4x \
-  "Main figure, Cheetah-Multi-Direc, 4x the calibrated budget (60 iterations, 24,000 updates)" "${MAIN[@]}"
+  "Cheetah-Multi-Direc, 4x budget (60 its, 24,000 updates)" "${MAIN[@]}"
 claim results/point_robot_table \
-  "Point-robot table: sparse, goal angle pi Beta(0.2, 0.2), 6 latent numbers, calibrated budget (80 iterations, 20,000 updates)" \
+  "Point-robot table, sparse Dirichlet goals, 1x budget (80 its, 20,000 updates)" \
   'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
 python3 results/run_minutes.py results/main_figure/*/sweep results/point_robot_table/sweep \
   > results/compute.md
