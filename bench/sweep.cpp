@@ -470,7 +470,23 @@ const char* state_name(RunStatus::State state) {
   return "?";
 }
 
+namespace {
+
+Sweep load_spec(const std::string& path, const std::string& dir_override);
+
+}  // namespace
+
 Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) {
+  try {
+    return load_spec(path, dir_override);
+  } catch (const nlohmann::json::exception& e) {  // a value of the wrong type anywhere in it
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+namespace {
+
+Sweep load_spec(const std::string& path, const std::string& dir_override) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open sweep spec");
   OrderedJson spec;
@@ -495,6 +511,8 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
   sweep.dir = dir_override.empty()
                   ? (here / spec["dir"].get<std::string>()).lexically_normal().string()
                   : dir_override;
+  if (spec.contains("name") && !spec["name"].is_string())
+    throw std::invalid_argument(path + ": 'name' must be a string");
   sweep.name = spec.value("name", fs::path(sweep.dir).filename().string());
   if (spec.contains("slurm")) {
     for (const auto& [key, v] : spec["slurm"].items()) {
@@ -594,6 +612,8 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
   }
   return sweep;
 }
+
+}  // namespace
 
 Sweep open_sweep(const std::string& dir) {
   const fs::path file = fs::path(dir) / "sweep.json";

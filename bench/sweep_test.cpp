@@ -104,6 +104,11 @@ TEST(SweepSpec, BadSpecsAreOneLineErrorsNamingTheProblem) {
   e = error_of(write_spec(dir, R"("slurm": {"mem": "1G", "qos": "x"})"));
   EXPECT_NE(e.find("unknown slurm key 'qos'"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  // fuzz_sweep: a name that is not a string ended the program (nlohmann's type_error).
+  e = error_of(write_spec(dir, R"("name": {"threads": 1})"));
+  EXPECT_NE(e.find("'name' must be a string"), std::string::npos) << e;
+  e = error_of(write_spec(dir, R"("slurm": {"mem": 2})"));
+  EXPECT_NE(e.find("slurm key 'mem' must be a string"), std::string::npos) << e;
 }
 
 TEST(SweepFolder, HoldsTheExpandedSweepAndRefusesAnotherOne) {
