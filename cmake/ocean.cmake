@@ -13,13 +13,18 @@ function(ocean_add_test name source)
   endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main)
-  set(common DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # A learning test takes about a minute alone and several on a loaded machine (one timed out
+  # at 300 s beside two training runs): slow tests get 900 s, the others 300 s.
+  set(timeout 300)
+  if(arg_SLOW)
+    set(timeout 900)
+  endif()
   if(arg_SLOW_TESTS)
     gtest_discover_tests(${name} TEST_FILTER "-${arg_SLOW_TESTS}" TEST_LIST ${name}_fast
-                         ${common} LABELS "${labels}")
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS "${labels}")
     gtest_discover_tests(${name} TEST_FILTER "${arg_SLOW_TESTS}" TEST_LIST ${name}_slow
-                         ${common} LABELS slow)
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS slow)
   else()
-    gtest_discover_tests(${name} ${common} LABELS "${labels}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS "${labels}")
   endif()
 endfunction()
