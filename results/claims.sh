@@ -23,6 +23,11 @@ claim results/main_figure/cheetah-multi-direc-4x \
 claim results/point_robot_table \
   "Point-robot table, sparse Dirichlet goals, 1x budget (80 its, 20,000 updates)" \
   'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
-python3 results/run_minutes.py results/main_figure/*/sweep results/point_robot_table/sweep \
-  > results/compute.md
+{ echo "# Compute of issue 14's calibration and claim sweeps (\`bash results/claims.sh\`)"
+  echo
+  echo "Per run: the sum of its collection, training and evaluation seconds (\`timing.csv\`), on this"
+  echo "2-core AMD EPYC machine, two runs at a time and shared with builds and fuzzing while they ran."
+  echo
+  python3 results/run_minutes.py results/calibration/sweep results/calibration/*/sweep \
+    results/main_figure/*/sweep results/point_robot_table/sweep; } > results/compute.md
 echo "wrote results/compute.md"
