@@ -15,5 +15,7 @@ if(OCEAN_BUILD_TESTS)
   add_test(NAME sweep_slurm_test
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/sweep_slurm_test.sh $<TARGET_FILE:ocean>
                    ${PROJECT_SOURCE_DIR}/results/presets)
-  set_tests_properties(sweep_slurm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # Labelled slow: its four 1500-iteration runs are minutes each under ASan, and on a loaded
+  # machine the sanitized suite's run waited past the script's 300 s for them.
+  set_tests_properties(sweep_slurm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS slow)
 endif()
