@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 14: the paper's claims at the calibrated reduced scale (budgets: results/calibration/),
 # one sweep per claim and task, in the order of value (Cheetah-Multi-Vel, Cheetah-Multi-Direc,
-# the point-robot table); each folder's README has the spec, machine and wall time, the table
+# Cheetah-Fwd-Back, the point-robot table); each folder's README has the spec, machine and wall time, the table
 # with 95% bootstrap intervals, the curves (the oracle and both floors on them) and the verdicts
 # (`results/claim.py` says how a verdict is read off the paired difference). JOBS runs at a
 # time (default 2, one thread each). A killed run resumes from its checkpoint.
@@ -20,6 +20,8 @@ claim results/main_figure/cheetah-multi-direc \
   "Cheetah-Multi-Direc, 1x budget (15 its, 6,000 updates)" "${MAIN[@]}"
 claim results/main_figure/cheetah-multi-direc-4x \
   "Cheetah-Multi-Direc, 4x budget (60 its, 24,000 updates)" "${MAIN[@]}"
+claim results/cheetah_fwd_back \
+  "Cheetah-Fwd-Back, 1x budget (35 its, 14,000 updates)" 'ocean=pearl' "${MAIN[@]}"
 claim results/point_robot_table \
   "Point-robot table, sparse Dirichlet goals, 1x budget (80 its, 20,000 updates)" \
   'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
@@ -29,5 +31,6 @@ claim results/point_robot_table \
   echo "2-core AMD EPYC machine, two runs at a time and shared with builds and fuzzing while they ran."
   echo
   python3 results/run_minutes.py results/calibration/sweep results/calibration/*/sweep \
-    results/main_figure/*/sweep results/point_robot_table/sweep; } > results/compute.md
+    results/main_figure/*/sweep results/cheetah_fwd_back/sweep results/point_robot_table/sweep; } \
+  > results/compute.md
 echo "wrote results/compute.md"
