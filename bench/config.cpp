@@ -121,6 +121,9 @@ void assign(Field& f, const Json& v) {
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, int>) {
           if (!v.is_number_integer()) bad("an integer");
+          // Past int64 an unsigned value would wrap to a negative one: refuse it as it is.
+          if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT32_MAX))
+            bad("a 32-bit integer");
           const auto x = v.get<int64_t>();
           if (x < INT32_MIN || x > INT32_MAX) bad("a 32-bit integer");
           *p = static_cast<int>(x);

@@ -54,6 +54,11 @@ TEST(Config, ErrorsNameTheKey) {
             }).find("'num_iterations': expected an integer"),
             std::string::npos);
   EXPECT_NE(error_of([&] { apply_override(c, "gamma=abc"); }).find("'gamma'"), std::string::npos);
+  // 2^64 - 1 would read as int64 -1 (then "seed must be >= 0", naming the wrong value).
+  EXPECT_NE(error_of([&] {
+              apply_override(c, "seed=18446744073709551615");
+            }).find("'seed': expected a 32-bit integer, got 18446744073709551615"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { apply_override(c, "noequals"); }).find("key=value"), std::string::npos);
   EXPECT_NE(error_of([&] {
               apply_json(c, {{"lr", "fast"}});

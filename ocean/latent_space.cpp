@@ -61,8 +61,10 @@ void check(const LatentBlock& b, const std::string& where) {
 
 int read_int(const json& j, const std::string& field) {
   if (!j.is_number_integer()) fail(field, "expected an integer, got " + j.dump());
-  const auto v = j.get<long long>();
-  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+  const auto v = j.get<long long>();  // an unsigned value past int64 wraps: checked as is
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max() ||
+      (j.is_number_unsigned() &&
+       j.get<unsigned long long>() > unsigned(std::numeric_limits<int>::max())))
     fail(field, "out of range: " + j.dump());
   return static_cast<int>(v);
 }

@@ -58,6 +58,8 @@ TEST(LatentSpace, BadSpecsNameTheField) {
       {R"([{"family": "categorical", "dim": 1}])", "latent[0].dim: must be >= 2"},
       {R"([{"family": "logit_normal", "dim": 1}])", "latent[0].dim: must be >= 2"},
       {R"([{"family": "gaussian", "dim": 0}])", "latent[0].dim: must be >= 1"},
+      {R"([{"family": "gaussian", "dim": 18446744073709551615}])",
+       "latent[0].dim: out of range: 18446744073709551615"},
       {R"([{"family": "gaussian", "groups": 0, "dim": 2}])", "latent[0].groups: must be >= 1"},
       {R"([{"family": "gaussian", "groups": "2", "dim": 2}])",
        "latent[0].groups: expected an integer"},

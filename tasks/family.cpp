@@ -39,10 +39,10 @@ int ParamReader::integer(const std::string& key, int fallback, int lo, int hi) {
   if (params_.contains(key)) {
     const nlohmann::json& v = params_.at(key);
     if (!v.is_number_integer()) fail(key, "must be an integer, got " + v.dump());
-    const auto wide = v.get<int64_t>();
-    if (wide < lo || wide > hi) {
-      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                    std::to_string(wide));
+    const auto wide = v.get<int64_t>();  // an unsigned value past int64 wraps: checked as is
+    if (wide < lo || wide > hi || (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(hi))) {
+      fail(key,
+           "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
     }
     x = static_cast<int>(wide);
   }

@@ -41,6 +41,13 @@ TEST(ParamReader, NamesUnknownKeysAndBadValues) {
   expect_error([] { ParamReader("fam", {{"x", "a"}}).number("x", 1, 0, 10); }, {"fam", "x"});
   expect_error([] { ParamReader("fam", {{"x", 11}}).number("x", 1, 0, 10); }, {"x", "[0, 10]"});
   expect_error([] { ParamReader("fam", {{"n", 1.5}}).integer("n", 1, 0, 10); }, {"n", "integer"});
+  // 2^64 - 1 read as int64 is -1: it must be refused as the number written, not as -1.
+  expect_error(
+      [] {
+        ParamReader("fam", {{"n", nlohmann::json::parse("18446744073709551615")}})
+            .integer("n", 1, -5, 10);
+      },
+      {"n", "18446744073709551615"});
   expect_error([] { ParamReader("fam", {{"b", 1}}).boolean("b", false); }, {"b"});
   expect_error([] { ParamReader("fam", nlohmann::json::array()); }, {"fam", "object"});
 }
