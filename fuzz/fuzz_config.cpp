@@ -1,8 +1,6 @@
 // A config file with `extends` and `key=value` overrides, as `ocean train` reads them. The input
 // is sections split by a line "----": config.json, base.json (which config.json may extend, as
 // may base.json itself), then one override per line.
-#include <unistd.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -10,33 +8,20 @@
 #include <string>
 
 #include "bench/config.h"
+#include "fuzz/sections.h"
 #include "ocean/latent_space.h"
 #include "tasks/registry.h"
 
 namespace {
 
 const std::filesystem::path& folder() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("ocean_fuzz_config_" + std::to_string(getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  return ocean::fuzz::scratch_folder("ocean_fuzz_config");
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string input(reinterpret_cast<const char*>(data), size);
-  std::vector<std::string> sections(1);
-  std::istringstream in(input);
-  for (std::string line; std::getline(in, line);) {
-    if (line == "----")
-      sections.emplace_back();
-    else
-      sections.back() += line + "\n";
-  }
-  sections.resize(std::max<size_t>(sections.size(), 2));
+  const std::vector<std::string> sections = ocean::fuzz::split_sections(data, size, 2);
   std::ofstream(folder() / "config.json", std::ios::binary) << sections[0];
   std::ofstream(folder() / "base.json", std::ios::binary) << sections[1];
   try {

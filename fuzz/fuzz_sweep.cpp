@@ -1,8 +1,6 @@
 // A sweep spec, as `ocean sweep SPEC.json` reads it (axes expanded into runs, each run's config
 // checked, nothing written). The input is sections split by a line "----": spec.json, then
 // preset.json (seed specs name it as their preset; a mutated spec may name anything).
-#include <unistd.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -12,32 +10,18 @@
 #include <vector>
 
 #include "bench/sweep.h"
+#include "fuzz/sections.h"
 
 namespace {
 
 const std::filesystem::path& folder() {
-  static const std::filesystem::path dir = [] {
-    auto d =
-        std::filesystem::temp_directory_path() / ("ocean_fuzz_sweep_" + std::to_string(getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  return ocean::fuzz::scratch_folder("ocean_fuzz_sweep");
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string input(reinterpret_cast<const char*>(data), size);
-  std::vector<std::string> sections(1);
-  std::istringstream in(input);
-  for (std::string line; std::getline(in, line);) {
-    if (line == "----")
-      sections.emplace_back();
-    else
-      sections.back() += line + "\n";
-  }
-  sections.resize(std::max<size_t>(sections.size(), 2));
+  const std::vector<std::string> sections = ocean::fuzz::split_sections(data, size, 2);
   std::ofstream(folder() / "spec.json", std::ios::binary) << sections[0];
   std::ofstream(folder() / "preset.json", std::ios::binary) << sections[1];
   try {
