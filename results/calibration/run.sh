@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Issue 14, calibration of the reduced scale (the cheetah: OCEAN's 500-step episodes with random
-# goal shifts; the point robot: the paper's sparse Dirichlet goals, 20-step episodes), one family at a time (FAMILY: cheetah-multi-vel, the default, cheetah-multi-direc, cheetah-fwd-back or point-robot-dirichlet;
+# Issue 14, calibration of the reduced scale (the cheetah and the humanoid: OCEAN's 500-step episodes with
+# random goal shifts; the point robot: the paper's sparse Dirichlet goals, 20-step episodes), one
+# family at a time (FAMILY: cheetah-multi-vel, the default, cheetah-multi-direc, cheetah-fwd-back,
+# point-robot-dirichlet, humanoid-multi-direc, or the appendix's cheetah-multi-vel-0-5 and
+# cheetah-multi-direc-complex;
 # its preset is results/presets/calib-$FAMILY.json, its sweep spec results/calibration/$FAMILY.json
 # and its results go to results/calibration/ or results/calibration/$FAMILY/), one run at a
 # time, one core each:
@@ -25,7 +28,9 @@ SPEC=results/calibration/$FAMILY.json
 OUT=results/calibration
 MIN_GAIN=  # calibrate.py's clear gain at 4N: its default (10% of |standing still|)
 if [[ "$FAMILY" != cheetah-multi-vel ]]; then OUT=results/calibration/$FAMILY; fi
-if [[ "$FAMILY" == cheetah-multi-direc || "$FAMILY" == cheetah-fwd-back ]]; then MIN_GAIN=50; fi  # standing still scores 0.0
+case "$FAMILY" in  # standing still scores 0.0
+  cheetah-multi-direc | cheetah-multi-direc-complex | cheetah-fwd-back) MIN_GAIN=50 ;;
+esac
 # Sparse, 20-step episodes: standing still scores 0.0 and an oracle that only brushes the goal
 # region about 1; clearly learned is 5 (a quarter of the episode in the goal).
 if [[ "$FAMILY" == point-robot-dirichlet ]]; then MIN_GAIN=5; fi
