@@ -356,6 +356,18 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
   return s.str();
 }
 
+std::array<size_t, 2> drop_runs_under_way(std::vector<ReportRun>& runs, const std::string& metric) {
+  const auto has_metric = [&](const ReportRun& r) {
+    return std::any_of(r.metrics.begin(), r.metrics.end(),
+                       [&](const Row& row) { return row.count(metric) > 0; });
+  };
+  const bool any = std::any_of(runs.begin(), runs.end(), has_metric);
+  const size_t empty = std::erase_if(runs, [](const ReportRun& r) { return r.metrics.empty(); });
+  const size_t early =
+      any ? std::erase_if(runs, [&](const ReportRun& r) { return !has_metric(r); }) : 0;
+  return {empty, early};
+}
+
 int report_command(std::span<char*> args) {
   std::vector<std::string> paths;
   ReportOptions options;
@@ -388,11 +400,13 @@ int report_command(std::span<char*> args) {
   }
   try {
     std::vector<ReportRun> runs = load_runs(paths);
-    // A sweep still under way: its runs with no rows yet are left out, and said so.
-    const auto empty = std::erase_if(runs, [](const ReportRun& r) { return r.metrics.empty(); });
+    const auto [empty, early] = drop_runs_under_way(runs, options.metric);
     if (empty > 0)
-      std::fprintf(stderr, "ocean report: %zu run%s with no rows yet left out\n", size_t(empty),
+      std::fprintf(stderr, "ocean report: %zu run%s with no rows yet left out\n", empty,
                    empty == 1 ? "" : "s");
+    if (early > 0)
+      std::fprintf(stderr, "ocean report: %zu run%s with no evaluation of '%s' yet left out\n",
+                   early, early == 1 ? "" : "s", options.metric.c_str());
     const std::vector<ReportGroup> groups = group_runs(runs, options);
     if (groups.empty())
       throw std::invalid_argument("no run has an evaluation of '" + options.metric + "' yet");

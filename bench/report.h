@@ -27,6 +27,10 @@ struct ReportRun {
 /// The runs of each path: a sweep folder (sweep.json), a run folder (metrics.csv), or a folder
 /// whose sub-folders are run folders. Throws std::invalid_argument naming a path that is none.
 std::vector<ReportRun> load_runs(std::span<const std::string> paths);
+/// Leaves out the runs of a sweep still under way: those with no rows yet, and those with no
+/// evaluation of `metric` yet while another run has one (if no run has it, all are kept, so that
+/// grouping names the missing column). Returns {no rows, not yet evaluated} counts.
+std::array<size_t, 2> drop_runs_under_way(std::vector<ReportRun>& runs, const std::string& metric);
 
 struct ReportOptions {
   std::string metric = "test_return";  // the column reported

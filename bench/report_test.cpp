@@ -93,6 +93,26 @@ TEST(Report, UnfinishedRunsAreNamed) {
   EXPECT_NE(md.find("| pearl | 4 |"), std::string::npos) << md;
 }
 
+TEST(Report, RunsUnderWayWithoutAnEvaluationAreLeftOutUnlessNoRunHasOne) {
+  const fs::path root = runs_folder();
+  // One run started but not yet evaluated (rows without test_return), one not started at all.
+  fs::create_directories(root / "runs" / "pearl-s7");
+  std::ofstream(root / "runs" / "pearl-s7" / "config.json")
+      << R"({"agent": "pearl", "seed": 7, "num_iterations": 12, "task": "t"})";
+  std::ofstream(root / "runs" / "pearl-s7" / "metrics.csv") << "env_steps,iteration\n100,1\n";
+  write_run(root / "runs" / "pearl-s8", "pearl", 8, {}, 12);
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  std::vector<ReportRun> runs = load_runs(paths);
+  ASSERT_EQ(runs.size(), 8u);
+  std::vector<ReportRun> copy = runs;
+  EXPECT_EQ(drop_runs_under_way(copy, "test_return"), (std::array<size_t, 2>{1, 1}));
+  ASSERT_EQ(copy.size(), 6u);
+  for (const ReportRun& r : copy) EXPECT_EQ(r.dir.find("pearl-s7"), std::string::npos) << r.dir;
+  // A metric no run has (a typo): only the empty run goes, so grouping names the column.
+  EXPECT_EQ(drop_runs_under_way(runs, "test_retrun"), (std::array<size_t, 2>{1, 0}));
+  EXPECT_EQ(runs.size(), 7u);
+}
+
 TEST(Report, AMissingMetricOrPathIsAnErrorNamingIt) {
   const fs::path root = runs_folder();
   const std::vector<std::string> paths = {(root / "runs").string()};
