@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 14: the paper's claims at the calibrated reduced scale (budgets: results/calibration/),
-# one sweep per claim and task, in the order of value (Cheetah-Multi-Vel, Cheetah-Multi-Direc,
-# Cheetah-Fwd-Back, the point-robot table); each folder's README has the spec, machine and wall time, the table
+# one sweep per claim and task (the humanoid's main-figure sweeps hold the ablations too), in the
+# order of value (Cheetah-Multi-Vel, Cheetah-Multi-Direc, Cheetah-Fwd-Back, the humanoid, the
+# appendix, the point-robot table); each folder's README has the spec, machine and wall time, the table
 # with 95% bootstrap intervals, the curves (the oracle and both floors on them) and the verdicts
 # (`results/claim.py` says how a verdict is read off the paired difference). JOBS runs at a
 # time (default 2, one thread each). A killed run resumes from its checkpoint.
@@ -22,6 +23,22 @@ claim results/main_figure/cheetah-multi-direc-4x \
   "Cheetah-Multi-Direc, 4x budget (60 its, 24,000 updates)" "${MAIN[@]}"
 claim results/cheetah_fwd_back \
   "Cheetah-Fwd-Back, 1x budget (35 its, 14,000 updates)" 'ocean=pearl' "${MAIN[@]}"
+HUMANOID=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
+          'pearl>rl2')
+ABLATIONS=('ocean>ocean-rnn' 'ocean-rnn>pearl' 'ocean>ocean-no-global' 'stochastic-pearl=pearl')
+claim results/main_figure/humanoid-multi-direc \
+  "Humanoid-Multi-Direc, 1x budget (10 its, 4,000 updates): main figure and ablations" \
+  "${HUMANOID[@]}" "${ABLATIONS[@]}"
+claim results/main_figure/humanoid-multi-direc-4x \
+  "Humanoid-Multi-Direc, 4x budget (40 its, 16,000 updates): main figure and ablations" \
+  "${HUMANOID[@]}" "${ABLATIONS[@]}"
+claim results/main_figure/humanoid-multi-goal \
+  "Humanoid-Multi-Goal (radius 2), 1x budget (35 its, 14,000 updates)" "${HUMANOID[@]}"
+claim results/appendix/cheetah-multi-direc-complex \
+  "Cheetah-Multi-Direc-Complex (appendix), 1x budget (40 its, 16,000 updates)" 'ocean>pearl'
+claim results/appendix/humanoid-multi-goal-0.5 \
+  "Humanoid-Multi-Goal-r, radius 0.5 (appendix), 1x budget of radius 2 (35 its, 14,000 updates)" \
+  'ocean>pearl'
 claim results/point_robot_table \
   "Point-robot table, sparse Dirichlet goals, 1x budget (80 its, 20,000 updates)" \
   'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
@@ -31,6 +48,7 @@ claim results/point_robot_table \
   echo "2-core AMD EPYC machine, two runs at a time and shared with builds and fuzzing while they ran."
   echo
   python3 results/run_minutes.py results/calibration/sweep results/calibration/*/sweep \
-    results/main_figure/*/sweep results/cheetah_fwd_back/sweep results/point_robot_table/sweep; } \
+    results/main_figure/*/sweep results/cheetah_fwd_back/sweep results/appendix/*/sweep \
+    results/point_robot_table/sweep; } \
   > results/compute.md
 echo "wrote results/compute.md"
