@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -33,8 +34,8 @@ const char* const kUsage =
     "usage: ocean report SWEEP_DIR|RUN_DIR|FOLDER_OF_RUNS... [--metric test_return] [--by k1,k2]\n"
     "                    [--diff GROUP_A,GROUP_B] [--out DIR] [--title TEXT]\n"
     "  groups runs by sweep axes or config keys (default: the sweep's axes but seed, else agent);\n"
-    "  writes DIR/METRIC.md and DIR/METRIC.svg (+ .png with rsvg-convert; DIR: beside the first\n"
-    "  path) and prints the Markdown\n";
+    "  writes DIR/METRIC.md, DIR/METRIC.json (the same numbers) and DIR/METRIC.svg (+ .png with\n"
+    "  rsvg-convert; DIR: beside the first path) and prints the Markdown\n";
 
 ReportRun read_run(const fs::path& dir, const Json& labels) {
   ReportRun r;
@@ -201,26 +202,19 @@ std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const Re
   return d;
 }
 
-std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options) {
-  std::ostringstream md;
+ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
+                               const ReportOptions& options) {
+  ReportSummary s;
+  s.metric = options.metric;
+  s.resamples = options.resamples;
   Rng rng(2020);  // fixed: the same runs give the same report
-  md << "`" << options.metric << "`: final = the last evaluation, last-10 = the mean of the last "
-     << kLastN << " evaluations; 95% percentile-bootstrap intervals of the mean over seeds ("
-     << options.resamples << " resamples).\n\n";
-  md << "| group | seeds | final | 95% CI | last-10 | 95% CI | per seed: final (seed) |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  size_t fewest = SIZE_MAX;
   for (const ReportGroup& g : groups) {
-    fewest = std::min(fewest, g.runs.size());
-    std::string per_seed;
-    for (size_t i = 0; i < g.runs.size(); ++i)
-      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" +
-                  g.runs[i]->config.value("seed", Json()).dump() + ")";
-    md << "| " << g.name << " | " << g.runs.size() << " | " << fmt(mean(g.final_values)) << " | "
-       << interval(bootstrap_mean(g.final_values, kLevel, options.resamples, rng)) << " | "
-       << fmt(mean(g.last10)) << " | "
-       << interval(bootstrap_mean(g.last10, kLevel, options.resamples, rng)) << " | " << per_seed
-       << " |\n";
+    ReportSummary::Group row{g.name,         {}, g.final_values, mean(g.final_values), {},
+                             mean(g.last10), {}};
+    for (const ReportRun* r : g.runs) row.seeds.push_back(r->config.value("seed", Json()).dump());
+    row.final_ci = bootstrap_mean(g.final_values, kLevel, options.resamples, rng);
+    row.last10_ci = bootstrap_mean(g.last10, kLevel, options.resamples, rng);
+    s.groups.push_back(std::move(row));
   }
   std::vector<std::string> diff = options.diff;
   if (diff.empty() && groups.size() == 2) diff = {groups[0].name, groups[1].name};
@@ -232,24 +226,27 @@ std::string report_markdown(const std::vector<ReportGroup>& groups, const Report
     for (int k = 0; k < 2; ++k)
       if (ab[k] == nullptr)
         throw std::invalid_argument("--diff: no group named '" + diff[size_t(k)] + "'");
-    md << "\nDifference " << diff[0] << " - " << diff[1]
-       << " (each group's seeds resampled on their own): final "
-       << fmt(mean(ab[0]->final_values) - mean(ab[1]->final_values)) << " "
-       << interval(bootstrap_mean_difference(ab[0]->final_values, ab[1]->final_values, kLevel,
-                                             options.resamples, rng))
-       << ", last-10 " << fmt(mean(ab[0]->last10) - mean(ab[1]->last10)) << " "
-       << interval(bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel,
-                                             options.resamples, rng))
-       << ".\n";
+    ReportSummary::Difference d{diff[0],
+                                diff[1],
+                                std::min(ab[0]->runs.size(), ab[1]->runs.size()),
+                                mean(ab[0]->final_values) - mean(ab[1]->final_values),
+                                {},
+                                mean(ab[0]->last10) - mean(ab[1]->last10),
+                                {}};
+    d.final_ci = bootstrap_mean_difference(ab[0]->final_values, ab[1]->final_values, kLevel,
+                                           options.resamples, rng);
+    d.last10_ci =
+        bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel, options.resamples, rng);
+    s.difference = d;
     const auto paired = paired_by_seed(*ab[0], *ab[1]);
-    if (!paired[0].empty())
-      md << "\nPaired by seed (" << paired[0].size() << " seeds; a seed's runs share its task "
-         << "set): " << diff[0] << " - " << diff[1] << " final " << fmt(mean(paired[0])) << " "
-         << interval(bootstrap_mean(paired[0], kLevel, options.resamples, rng)) << ", last-10 "
-         << fmt(mean(paired[1])) << " "
-         << interval(bootstrap_mean(paired[1], kLevel, options.resamples, rng)) << ".\n";
+    if (!paired[0].empty()) {
+      ReportSummary::Difference p{diff[0],         diff[1], paired[0].size(), mean(paired[0]), {},
+                                  mean(paired[1]), {}};
+      p.final_ci = bootstrap_mean(paired[0], kLevel, options.resamples, rng);
+      p.last10_ci = bootstrap_mean(paired[1], kLevel, options.resamples, rng);
+      s.paired = p;
+    }
   }
-  std::string unfinished;
   for (const ReportGroup& g : groups)
     for (const ReportRun* r : g.runs) {
       const int target = r->config.value("num_iterations", 0);
@@ -257,16 +254,87 @@ std::string report_markdown(const std::vector<ReportGroup>& groups, const Report
                            ? 0
                            : int(r->metrics.back().at("iteration"));
       if (done < target)
-        unfinished += "\n- " + r->dir + ": " + std::to_string(done) + " of " +
-                      std::to_string(target) + " iterations";
+        s.unfinished.push_back(r->dir + ": " + std::to_string(done) + " of " +
+                               std::to_string(target) + " iterations");
     }
-  if (!unfinished.empty())
-    md << "\nUnfinished runs (their last evaluation so far is counted):" << unfinished << "\n";
+  return s;
+}
+
+std::string report_markdown(const ReportSummary& s) {
+  std::ostringstream md;
+  md << "`" << s.metric << "`: final = the last evaluation, last-10 = the mean of the last "
+     << kLastN << " evaluations; 95% percentile-bootstrap intervals of the mean over seeds ("
+     << s.resamples << " resamples).\n\n";
+  md << "| group | seeds | final | 95% CI | last-10 | 95% CI | per seed: final (seed) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  size_t fewest = SIZE_MAX;
+  for (const ReportSummary::Group& g : s.groups) {
+    fewest = std::min(fewest, g.seeds.size());
+    std::string per_seed;
+    for (size_t i = 0; i < g.seeds.size(); ++i)
+      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" + g.seeds[i] + ")";
+    md << "| " << g.name << " | " << g.seeds.size() << " | " << fmt(g.final_mean) << " | "
+       << interval(g.final_ci) << " | " << fmt(g.last10_mean) << " | " << interval(g.last10_ci)
+       << " | " << per_seed << " |\n";
+  }
+  if (const auto& d = s.difference)
+    md << "\nDifference " << d->a << " - " << d->b
+       << " (each group's seeds resampled on their own): final " << fmt(d->final) << " "
+       << interval(d->final_ci) << ", last-10 " << fmt(d->last10) << " " << interval(d->last10_ci)
+       << ".\n";
+  if (const auto& p = s.paired)
+    md << "\nPaired by seed (" << p->seeds << " seeds; a seed's runs share its task "
+       << "set): " << p->a << " - " << p->b << " final " << fmt(p->final) << " "
+       << interval(p->final_ci) << ", last-10 " << fmt(p->last10) << " " << interval(p->last10_ci)
+       << ".\n";
+  if (!s.unfinished.empty()) {
+    md << "\nUnfinished runs (their last evaluation so far is counted):";
+    for (const std::string& u : s.unfinished) md << "\n- " << u;
+    md << "\n";
+  }
   if (fewest < 10)
     md << "\nWith " << fewest << " seeds a percentile-bootstrap interval is too narrow (it never "
        << "reaches past the seeds' range; for normal seeds it covers about 0.75 of the time at 3 "
        << "seeds, 0.90 at 10): read it as a spread, not as a test.\n";
   return md.str();
+}
+
+std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options) {
+  return report_markdown(summarize_report(groups, options));
+}
+
+nlohmann::json report_json(const ReportSummary& s) {
+  const auto ci = [](const Interval& i) { return Json::array({i.low, i.high}); };
+  Json j = {{"metric", s.metric},
+            {"level", kLevel},
+            {"resamples", s.resamples},
+            {"groups", Json::array()},
+            {"unfinished", s.unfinished}};
+  for (const ReportSummary::Group& g : s.groups) {
+    Json per_seed = Json::array();
+    for (size_t i = 0; i < g.seeds.size(); ++i)
+      per_seed.push_back({{"seed", Json::parse(g.seeds[i])}, {"final", g.final_values[i]}});
+    j["groups"].push_back({{"name", g.name},
+                           {"seeds", g.seeds.size()},
+                           {"final", g.final_mean},
+                           {"final_ci", ci(g.final_ci)},
+                           {"last10", g.last10_mean},
+                           {"last10_ci", ci(g.last10_ci)},
+                           {"per_seed", per_seed}});
+  }
+  const auto diff = [&](const std::optional<ReportSummary::Difference>& d) {
+    if (!d) return Json();
+    return Json{{"a", d->a},
+                {"b", d->b},
+                {"seeds", d->seeds},
+                {"final", d->final},
+                {"final_ci", ci(d->final_ci)},
+                {"last10", d->last10},
+                {"last10_ci", ci(d->last10_ci)}};
+  };
+  j["difference"] = diff(s.difference);
+  j["paired"] = diff(s.paired);
+  return j;
 }
 
 std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptions& options) {
@@ -410,7 +478,8 @@ int report_command(std::span<char*> args) {
     const std::vector<ReportGroup> groups = group_runs(runs, options);
     if (groups.empty())
       throw std::invalid_argument("no run has an evaluation of '" + options.metric + "' yet");
-    const std::string md = report_markdown(groups, options);
+    const ReportSummary summary = summarize_report(groups, options);
+    const std::string md = report_markdown(summary);
     if (out.empty()) {  // beside the first path
       fs::path first = fs::path(paths.front()).lexically_normal();
       if (first.filename().empty()) first = first.parent_path();
@@ -419,8 +488,10 @@ int report_command(std::span<char*> args) {
     const fs::path base = fs::path(out) / options.metric;
     fs::create_directories(out);
     write_text(base.string() + ".md", md);
+    write_text(base.string() + ".json", report_json(summary).dump(2) + "\n");
     write_text(base.string() + ".svg", report_svg(groups, options));
-    std::string wrote = base.string() + ".md, " + base.string() + ".svg";
+    std::string wrote =
+        base.string() + ".md, " + base.string() + ".json, " + base.string() + ".svg";
     if (std::system("command -v rsvg-convert >/dev/null 2>&1") == 0) {
       const std::string png = base.string() + ".png";
       const std::string cmd = "rsvg-convert -o '" + png + ".tmp' '" + base.string() +

@@ -8,11 +8,13 @@
 #include <array>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "bench/metrics.h"
+#include "bench/stats.h"
 
 namespace ocean::bench {
 
@@ -53,8 +55,38 @@ std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
 /// Per seed that both groups ran exactly once (the same seed gives the same task set): a's
 /// final values minus b's, and the same of the last-10 means; empty unless the seeds match.
 std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b);
+/// The numbers of a report, every interval drawn once, so that its Markdown and JSON agree.
+struct ReportSummary {
+  struct Group {
+    std::string name;
+    std::vector<std::string> seeds;  // each run's seed, as JSON text
+    std::vector<double> final_values;
+    double final_mean = 0;
+    Interval final_ci;
+    double last10_mean = 0;
+    Interval last10_ci;
+  };
+  struct Difference {  // a - b, each group resampled on its own or paired by seed
+    std::string a, b;
+    size_t seeds = 0;
+    double final = 0;
+    Interval final_ci;
+    double last10 = 0;
+    Interval last10_ci;
+  };
+  std::string metric;
+  int resamples = 0;
+  std::vector<Group> groups;
+  std::optional<Difference> difference, paired;  // of options.diff (or the only two groups)
+  std::vector<std::string> unfinished;           // "DIR: K of N iterations"
+};
+ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
+                               const ReportOptions& options);
 /// The Markdown report (tables, difference, paired difference, unfinished runs).
+std::string report_markdown(const ReportSummary& summary);
 std::string report_markdown(const std::vector<ReportGroup>& groups, const ReportOptions& options);
+/// The same numbers as JSON (`ocean report` writes METRIC.json beside METRIC.md).
+nlohmann::json report_json(const ReportSummary& summary);
 /// The SVG plot: per group the mean over seeds against env_steps, with a 95% bootstrap band.
 std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptions& options);
 

@@ -72,6 +72,23 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
       << md;
   EXPECT_EQ(md.find("Unfinished"), std::string::npos) << md;
 
+  // The JSON holds the numbers of the same summary (the same resampled intervals).
+  const ReportSummary summary = summarize_report(groups, options);
+  EXPECT_EQ(report_markdown(summary), md);
+  const nlohmann::json j = report_json(summary);
+  ASSERT_EQ(j["groups"].size(), 2u);
+  EXPECT_EQ(j["groups"][0]["name"], "ocean");
+  EXPECT_EQ(j["groups"][0]["seeds"], 3);
+  EXPECT_DOUBLE_EQ(j["groups"][0]["final"].get<double>(), 21);
+  EXPECT_DOUBLE_EQ(j["groups"][0]["final_ci"][0].get<double>(), summary.groups[0].final_ci.low);
+  EXPECT_EQ(j["groups"][0]["per_seed"][2], (nlohmann::json{{"seed", 2}, {"final", 22.0}}));
+  EXPECT_EQ(j["paired"]["a"], "ocean");
+  EXPECT_EQ(j["paired"]["seeds"], 3);
+  EXPECT_DOUBLE_EQ(j["paired"]["final"].get<double>(), 10);
+  EXPECT_DOUBLE_EQ(j["paired"]["final_ci"][1].get<double>(), 10);
+  EXPECT_NEAR(j["paired"]["last10"].get<double>(), 14.9, 1e-12);  // 15 + s - (1 + s / 10)
+  EXPECT_TRUE(j["unfinished"].empty());
+
   const std::string svg = report_svg(groups, options);
   size_t curves = 0;
   for (size_t at = svg.find("class=\"mean\""); at != std::string::npos;

@@ -10,12 +10,13 @@ be `best(X,Y,...)`, the group among X, Y, ... with the highest mean final test r
 script runs `ocean sweep DIR/spec.json` (skipping finished runs; a killed sweep resumes), then
 `ocean report DIR/sweep` for the table and plot, and one `ocean report --diff A,B` per claim
 and per group against the floors. Every number comes from `ocean report`: the difference of
-A and B paired by seed (a seed's runs share its task set), with its 95% bootstrap interval.
+A and B paired by seed (a seed's runs share its task set), with its 95% bootstrap interval,
+read from the test_return.json that `ocean report` writes beside its Markdown.
 
 The verdict of `A>B`: reproduced if the interval of the final difference lies above 0, not
 reproduced if it lies below 0, inconclusive if it holds 0. Of `A=B`: inconclusive if it holds
 0 (equal within the interval: consistent with the claim, not a proof of it), not reproduced
-otherwise. Writes DIR/README.md, DIR/test_return.{md,svg} and DIR/verdicts.json."""
+otherwise. Writes DIR/README.md, DIR/test_return.{md,json,svg} and DIR/verdicts.json."""
 import json
 import os
 import re
@@ -26,9 +27,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 OCEAN = os.environ.get("OCEAN", os.path.join(ROOT, "build", "bench", "ocean"))
 FLOORS = ("sac-oracle", "sac", "zero-action")
-PAIRED = re.compile(r"^Paired by seed \((\d+) seeds.*?: (.+?) - (.+?) final (\S+) \[(\S+), (\S+)\], "
-                    r"last-10 (\S+) \[(\S+), (\S+)\]\.$")
-ROW = re.compile(r"^\| (.+?) \| (\d+) \| (\S+) \| \[(\S+), (\S+)\] \| (\S+) \| \[(\S+), (\S+)\] \|")
 
 
 def ocean(*args):
@@ -39,33 +37,26 @@ def ocean(*args):
 
 
 def report(sweep, out, diff=None, title=None):
+    """`ocean report`: its Markdown, and the same numbers from the test_return.json it writes."""
     args = ["report", sweep, "--out", out]
     if diff:
         args += ["--diff", ",".join(diff)]
     if title:
         args += ["--title", title]
-    return ocean(*args)
+    md = ocean(*args)
+    return md, json.load(open(os.path.join(ROOT, out, "test_return.json")))
 
 
-def groups_of(md):
-    rows = {}
-    for line in md.splitlines():
-        m = ROW.match(line)
-        if m:
-            rows[m.group(1)] = {"seeds": int(m.group(2)), "final": float(m.group(3)),
-                                "final_ci": [float(m.group(4)), float(m.group(5))],
-                                "last10": float(m.group(6))}
-    return rows
+def groups_of(numbers):
+    return {g["name"]: g for g in numbers["groups"]}
 
 
 def paired(sweep, a, b, scratch):
-    for line in report(sweep, scratch, diff=(a, b)).splitlines():
-        m = PAIRED.match(line)
-        if m:
-            return {"seeds": int(m.group(1)), "final": float(m.group(4)),
-                    "ci": [float(m.group(5)), float(m.group(6))], "last10": float(m.group(7)),
-                    "last10_ci": [float(m.group(8)), float(m.group(9))]}
-    sys.exit(f"claim.py: {a} and {b} do not share their seeds: no paired difference")
+    d = report(sweep, scratch, diff=(a, b))[1]["paired"]
+    if d is None:
+        sys.exit(f"claim.py: {a} and {b} do not share their seeds: no paired difference")
+    return {"seeds": d["seeds"], "final": d["final"], "ci": d["final_ci"], "last10": d["last10"],
+            "last10_ci": d["last10_ci"]}
 
 
 def resolve(name, rows):
@@ -99,8 +90,8 @@ def main():
     if "--report-only" not in flags:
         subprocess.run([OCEAN, "sweep", spec, "--jobs", jobs], cwd=ROOT, check=True)
     scratch = os.path.join("/tmp", f"claim_{os.getpid()}")
-    md = report(sweep, folder, title=f"{title}: test return")
-    rows = groups_of(md)
+    md, numbers = report(sweep, folder, title=f"{title}: test return")
+    rows = groups_of(numbers)
     results = []
     for claim in claims:
         m = re.fullmatch(r"(.+?)([>=])(.+)", claim)
