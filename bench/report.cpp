@@ -211,7 +211,7 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
   for (const ReportGroup& g : groups) {
     ReportSummary::Group row{g.name,         {}, g.final_values, mean(g.final_values), {},
                              mean(g.last10), {}};
-    for (const ReportRun* r : g.runs) row.seeds.push_back(r->config.value("seed", Json()).dump());
+    for (const ReportRun* r : g.runs) row.seeds.push_back(r->config.value("seed", Json()));
     row.final_ci = bootstrap_mean(g.final_values, kLevel, options.resamples, rng);
     row.last10_ci = bootstrap_mean(g.last10, kLevel, options.resamples, rng);
     s.groups.push_back(std::move(row));
@@ -272,7 +272,7 @@ std::string report_markdown(const ReportSummary& s) {
     fewest = std::min(fewest, g.seeds.size());
     std::string per_seed;
     for (size_t i = 0; i < g.seeds.size(); ++i)
-      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" + g.seeds[i] + ")";
+      per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" + g.seeds[i].dump() + ")";
     md << "| " << g.name << " | " << g.seeds.size() << " | " << fmt(g.final_mean) << " | "
        << interval(g.final_ci) << " | " << fmt(g.last10_mean) << " | " << interval(g.last10_ci)
        << " | " << per_seed << " |\n";
@@ -313,7 +313,7 @@ nlohmann::json report_json(const ReportSummary& s) {
   for (const ReportSummary::Group& g : s.groups) {
     Json per_seed = Json::array();
     for (size_t i = 0; i < g.seeds.size(); ++i)
-      per_seed.push_back({{"seed", Json::parse(g.seeds[i])}, {"final", g.final_values[i]}});
+      per_seed.push_back({{"seed", g.seeds[i]}, {"final", g.final_values[i]}});
     j["groups"].push_back({{"name", g.name},
                            {"seeds", g.seeds.size()},
                            {"final", g.final_mean},

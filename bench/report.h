@@ -59,7 +59,7 @@ std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const Re
 struct ReportSummary {
   struct Group {
     std::string name;
-    std::vector<std::string> seeds;  // each run's seed, as JSON text
+    std::vector<nlohmann::json> seeds;  // each run's seed (null if its config has none)
     std::vector<double> final_values;
     double final_mean = 0;
     Interval final_ci;
