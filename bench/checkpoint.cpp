@@ -96,7 +96,8 @@ std::string_view unframe_checkpoint(std::string_view bytes, const std::string& s
   const std::string_view payload = bytes.substr(kHeader);
   if (payload.size() != length)
     fail("truncated checkpoint: " + std::to_string(payload.size()) + " of " +
-         std::to_string(length) + " payload bytes" + (payload.size() > length ? " (too many)" : ""));
+         std::to_string(length) + " payload bytes" +
+         (payload.size() > length ? " (too many)" : ""));
   const uint64_t computed = checksum(payload);
   if (computed != stored)
     fail("checkpoint is corrupt: checksum " + hex(computed) + " where the file records " +
@@ -106,9 +107,8 @@ std::string_view unframe_checkpoint(std::string_view bytes, const std::string& s
 
 void write_checkpoint(const std::string& path, std::string_view payload) {
   const std::string bytes = frame_checkpoint(payload);
-  nn::write_file_atomic(path, [&](std::ostream& out) {
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-  });
+  nn::write_file_atomic(
+      path, [&](std::ostream& out) { out.write(bytes.data(), std::streamsize(bytes.size())); });
 }
 
 std::string read_file(const std::string& path) {
@@ -155,18 +155,38 @@ void Trainer::load_checkpoint_bytes(std::string_view bytes, const std::string& s
       r.fail(part, std::string("not valid JSON (") + e.what() + ")");
     }
   };
-  const nlohmann::json saved = parse("the embedded config");
-  const nlohmann::json now = saved_config(config_);
+  nlohmann::json saved = parse("the embedded config");
+  nlohmann::json now = saved_config(config_);
+  // num_iterations is the one key config.json may change: raising it extends a run (the
+  // checks below); nothing else in a run depends on it.
+  int saved_iterations = now.value("num_iterations", 0);
+  if (saved.is_object() && saved.contains("num_iterations") &&
+      saved["num_iterations"].is_number_integer()) {
+    saved_iterations = saved["num_iterations"].get<int>();
+    saved["num_iterations"] = now["num_iterations"];
+  }
   if (saved != now) {
     std::string keys;
     for (const auto& [key, value] : now.items())
       if (!saved.is_object() || !saved.contains(key) || saved[key] != value)
         keys += (keys.empty() ? "" : ", ") + key;
     if (keys.empty()) keys = "keys it has that the program does not know";
-    r.fail("the embedded config", "the checkpoint is from another config than the run's "
-                                  "config.json (they differ in " + keys + ")");
+    r.fail("the embedded config",
+           "the checkpoint is from another config than the run's config.json (they differ in " +
+               keys + ")");
   }
   iteration_ = r.get<int32_t>("iteration");
+  if (config_.num_iterations < iteration_)
+    r.fail("the embedded config",
+           "config.json's num_iterations " + std::to_string(config_.num_iterations) +
+               " is below the checkpoint's iteration " + std::to_string(iteration_));
+  // A run that ended off the evaluation schedule evaluated once more, which moved its
+  // environment seeds: continuing it would not equal an uninterrupted longer run.
+  if (config_.num_iterations != saved_iterations && iteration_ == saved_iterations &&
+      iteration_ % config_.eval_every != 0)
+    r.fail("the embedded config", "cannot extend a run that ended at iteration " +
+                                      std::to_string(iteration_) + ", off its eval_every " +
+                                      std::to_string(config_.eval_every) + " schedule");
   env_steps_ = r.get<int64_t>("env steps");
   train_steps_ = r.get<int64_t>("train steps");
   env_seeds_ = r.get<uint64_t>("env seeds");
@@ -184,12 +204,12 @@ void Trainer::load_checkpoint_bytes(std::string_view bytes, const std::string& s
   try {
     for (const nlohmann::json& row : history) metrics.push_back(row_from_json(row));
   } catch (const std::invalid_argument& e) {
-    r.fail("metrics history", std::string("row ") + std::to_string(metrics.size() + 1) + ": " +
-                                  e.what());
+    r.fail("metrics history",
+           std::string("row ") + std::to_string(metrics.size() + 1) + ": " + e.what());
   }
   if (iteration_ < 0 || metrics.size() != size_t(iteration_))
-    r.fail("metrics history", std::to_string(metrics.size()) + " rows for iteration " +
-                                  std::to_string(iteration_));
+    r.fail("metrics history",
+           std::to_string(metrics.size()) + " rows for iteration " + std::to_string(iteration_));
   log_->restore(std::move(metrics));
 }
 

@@ -7,8 +7,8 @@
 #include "bench/checkpoint.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <cstring>
@@ -223,6 +223,50 @@ TEST(Resume, FromAnyPointEqualsAnUninterruptedRun) {
     for (const char* file : {"metrics.csv", "metrics.jsonl", "checkpoint.bin"})
       EXPECT_EQ(read_file(whole.run_dir + "/" + file), read_file(c->run_dir + "/" + file))
           << c->run_dir << " " << file;
+}
+
+// Raising num_iterations in config.json extends a finished run: the end is a longer run's,
+// byte for byte. Lowering it below the checkpoint, or extending a run that ended off its
+// evaluation schedule (its extra evaluation moved the environment seeds), is an error.
+TEST(Resume, RaisingNumIterationsExtendsAFinishedRun) {
+  Config whole = tiny("extend_whole", 4), grown = tiny("extend_grown", 2);
+  whole.eval_every = grown.eval_every = 2;
+  std::ostringstream log;
+  Trainer(whole).run(log);
+  Trainer(grown).run(log);
+  auto set_iterations = [&](int n) {
+    Config c = load_config(grown.run_dir + "/config.json");
+    c.num_iterations = n;
+    std::ofstream(grown.run_dir + "/config.json") << to_json(c).dump(2) << "\n";
+  };
+  set_iterations(1);
+  try {
+    Trainer::resume(grown.run_dir);
+    ADD_FAILURE() << "num_iterations below the checkpoint's iteration was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("num_iterations 1 is below the checkpoint's iteration 2"),
+              std::string::npos)
+        << e.what();
+  }
+  set_iterations(4);
+  Trainer::resume(grown.run_dir)->run(log);
+  for (const char* file : {"metrics.csv", "metrics.jsonl", "checkpoint.bin"})
+    EXPECT_EQ(read_file(whole.run_dir + "/" + file), read_file(grown.run_dir + "/" + file)) << file;
+
+  Config odd = tiny("extend_odd", 3);
+  odd.eval_every = 2;
+  Trainer(odd).run(log);
+  odd.num_iterations = 4;
+  std::ofstream(odd.run_dir + "/config.json") << to_json(odd).dump(2) << "\n";
+  try {
+    Trainer::resume(odd.run_dir);
+    ADD_FAILURE() << "a run that ended off its evaluation schedule was extended";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot extend a run that ended at iteration 3, off its "
+                                         "eval_every 2 schedule"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // A file-size limit stands in for a full disk (SIGXFSZ ignored: the write fails with EFBIG).

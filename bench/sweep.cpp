@@ -660,15 +660,33 @@ void prepare_sweep(const Sweep& sweep) {
   const Json j = sweep_json(sweep);
   if (fs::exists(file)) {
     // The same runs (names and configs), in any order: the order is not part of a sweep.
+    // num_iterations may change: raising it extends the sweep's runs from their checkpoints.
     auto by_name = [](const Sweep& s) {
       std::map<std::string, Json> runs;
-      for (const SweepRun& r : s.runs) runs[r.name] = effective(r.config);
+      for (const SweepRun& r : s.runs) {
+        runs[r.name] = effective(r.config);
+        runs[r.name].erase("num_iterations");
+      }
       return runs;
     };
     if (by_name(open_sweep(sweep.dir)) != by_name(sweep))
       throw std::invalid_argument(
           sweep.dir +
           " holds a different sweep (its sweep.json has other runs or configs); use another --dir");
+    for (const SweepRun& r : sweep.runs) {
+      const fs::path dir = run_dir(sweep, r);
+      const auto [done, target] = progress_of(dir);
+      const int wanted = r.config.value("num_iterations", 0);
+      if (done > wanted)
+        throw std::invalid_argument(dir.string() + " has done " + std::to_string(done) +
+                                    " iterations, more than the spec's num_iterations " +
+                                    std::to_string(wanted));
+      if (wanted != target && fs::exists(dir / "config.json")) {  // extends or shortens it
+        Json config = Json::parse(read_text(dir / "config.json"));
+        config["num_iterations"] = wanted;
+        write_text(dir / "config.json", config.dump(2) + "\n");
+      }
+    }
   }
   fs::create_directories(fs::path(sweep.dir) / "slurm");
   write_text(file, j.dump(2) + "\n");
@@ -714,8 +732,11 @@ std::vector<RunStatus> sweep_status(const Sweep& sweep) {
         std::ifstream code(dir / "exit_code");
         std::string status;
         std::getline(code, status);
-        if (status == "interrupted") {  // a local sweep stopped by Ctrl-C: resumes next time
-          s.note = "interrupted; continues from its checkpoint";
+        if (status == "interrupted" ||  // a local sweep stopped by Ctrl-C: resumes next time
+            (status == "0" && fs::exists(dir / "checkpoint.bin"))) {  // num_iterations raised
+          s.note = status == "0" ? "finished at " + std::to_string(s.iterations) +
+                                       " iterations; continues from its checkpoint"
+                                 : "interrupted; continues from its checkpoint";
           out.push_back(s);
           continue;
         }

@@ -200,5 +200,50 @@ TEST(LocalBackend, AnInterruptedSweepRestartedEqualsAnUninterruptedOne) {
             slurp(fs::path(split) / "runs/seed-1/metrics.csv"));
 }
 
+// Raising num_iterations in the spec extends a finished sweep from its checkpoints: the end
+// equals a sweep run at the larger count from the start; lowering it below what a run has
+// done is an error naming the run.
+TEST(LocalBackend, RaisingNumIterationsExtendsAFinishedSweep) {
+  const fs::path dir = fresh_dir("extend");
+  auto spec = [&](int iterations) {
+    return write_spec(dir, R"("axes": {"seed": [1, 2]}, "overrides": {"eval_every": 3, )"
+                           R"("num_iterations": )" +
+                               std::to_string(iterations) + "}");
+  };
+  const std::string whole = (dir / "whole").string(), grown = (dir / "grown").string();
+  ASSERT_EQ(run_ocean({"sweep", spec(12).string(), "--dir", whole, "--jobs", "2"}), 0);
+  ASSERT_EQ(run_ocean({"sweep", spec(6).string(), "--dir", grown, "--jobs", "2"}), 0);
+  Sweep longer = load_sweep_spec(spec(12).string());
+  longer.dir = grown;
+  prepare_sweep(longer);
+  for (const RunStatus& r : sweep_status(longer)) {
+    EXPECT_EQ(r.state, RunStatus::State::kPending);
+    EXPECT_EQ(r.iterations, 6);
+    EXPECT_EQ(r.num_iterations, 12);
+    EXPECT_EQ(r.note, "finished at 6 iterations; continues from its checkpoint");
+  }
+  ASSERT_EQ(run_ocean({"sweep", spec(12).string(), "--dir", grown, "--jobs", "2"}), 0);
+  for (const SweepRun& r : longer.runs) {
+    const std::string a = slurp(fs::path(whole) / "runs" / r.name / "metrics.csv");
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, slurp(fs::path(grown) / "runs" / r.name / "metrics.csv")) << r.name;
+    const nlohmann::json c =
+        nlohmann::json::parse(slurp(fs::path(grown) / "runs" / r.name / "config.json"));
+    EXPECT_EQ(c["num_iterations"], 12);
+  }
+  for (const RunStatus& r : sweep_status(longer)) EXPECT_EQ(r.state, RunStatus::State::kDone);
+  Sweep shorter = load_sweep_spec(spec(9).string());
+  shorter.dir = grown;
+  try {
+    prepare_sweep(shorter);
+    ADD_FAILURE() << "a spec below what the runs have done was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("runs/seed-1 has done 12 iterations, more than the "
+                                         "spec's num_iterations 9"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ocean::bench
