@@ -10,7 +10,9 @@ budget is the smallest evaluated N with 4N evaluated too such that
     R(4N) - S >= MIN_GAIN              (at 4x the oracle clearly learned; MIN_GAIN, in return
                                         units, defaults to 10% of |S|: give it where S is near 0), and
     R(N) - S >= (R(4N) - S) / 2        (at 1x it closed half of that gap).
-Prints one line per candidate N and then `budget N`; exits 1 if none passes."""
+Prints one line per candidate N, then `budget N` and how many of the larger candidates pass too
+(a pass on one high evaluation, with the larger N failing, is a budget on a noisy curve); exits 1
+if none passes."""
 import csv
 import statistics
 import sys
@@ -28,7 +30,7 @@ def main():
     print(f"standing still {s:.1f} (mean of {len(still)} evaluations, "
           f"{min(still.values()):.1f} to {max(still.values()):.1f}); "
           f"a clear gain at 4N is >= {min_gain:.1f}")
-    found = None
+    found, passed = None, []
     for n in sorted(k for k in oracle if 4 * k in oracle):
         r1, r4 = oracle[n], oracle[4 * n]
         ok = r4 - s >= min_gain and r1 - s >= (r4 - s) / 2
@@ -37,10 +39,13 @@ def main():
               f"  {'pass' if ok else 'fail'}")
         if ok and found is None:
             found = n
+        passed.append(ok)
     if found is None:
         print("no budget passes")
         return 1
     print(f"budget {found}")
+    above = passed[sorted(k for k in oracle if 4 * k in oracle).index(found) + 1:]
+    print(f"larger candidates: {sum(above)} of {len(above)} pass")
     return 0
 
 
