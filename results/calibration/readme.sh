@@ -98,8 +98,12 @@ PY
   echo
   { lscpu | grep -m1 'Model name' | sed 's/  */ /g'
     echo "cores: $(nproc); one run at a time, threads=1; the machine was shared with other jobs (builds, tests, other helpers' runs), so wall times are inflated"
-    if [[ -f "$OUT/logs/binary.txt" ]]; then cat "$OUT/logs/binary.txt"  # the saved runs' binary
-    else echo "ocean binary built from git $(git log -1 --format=%h -- '*.cpp' '*.h' '*.cmake' CMakeLists.txt) (the last commit that changed its sources)"; fi
+    # The saved runs' binary: named once, when the runs are made (run.sh removes the file before
+    # a sweep), so that a later --report-only keeps naming it.
+    if [[ ! -f "$OUT/logs/binary.txt" ]]; then
+      echo "ocean binary built from git $(git log -1 --format=%h -- '*.cpp' '*.h' '*.cmake' CMakeLists.txt) (the last commit that changed its sources)" > "$OUT/logs/binary.txt"
+    fi
+    cat "$OUT/logs/binary.txt"
     cat "$OUT/logs/"*.time "$OUT/sweep/sweep_log.txt" 2>/dev/null || true; } | sed 's/^/    /'
   echo
   if [[ -f "$OUT/reading.md" ]]; then cat "$OUT/reading.md"; fi
