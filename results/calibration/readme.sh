@@ -11,7 +11,8 @@ OUT=$1 SPEC=$2 N=$3
 R=$OUT/sweep/runs
 PRESET=$(dirname "$SPEC")/$(python3 -c "import json; print(json.load(open('$SPEC'))['preset'])")
 PRESET=$(realpath --relative-to=. "$PRESET")
-FAMILY=$(python3 -c "import json; print(json.load(open('$R/run-oracle/config.json'))['task'])")
+FAMILY=$(basename "$SPEC" .json)  # run.sh's FAMILY (the task with its parameters)
+STEPS=$(python3 -c "import json; print(json.load(open('$R/run-oracle/config.json'))['max_path_length'])")
 RUNS=("$R/run-oracle")
 prefix() {  # SCALE: the oracle's rows up to SCALE * N iterations, as a run of that budget
   local dir=$OUT/prefix/oracle-$1x
@@ -37,7 +38,7 @@ fi
 if [[ -d "$R/run-sac" ]]; then RUNS+=("$R/run-sac"); fi
 RUNS+=("$R/run-still")
 "$OCEAN" report "${RUNS[@]}" --by agent,num_iterations --out "$OUT" \
-  --title "$FAMILY, 500-step episodes: test return, seed 0" > /dev/null
+  --title "$FAMILY, $STEPS-step episodes: test return, seed 0" > /dev/null
 rows() { python3 - "$@" <<'PY'
 import csv, sys
 for path in sys.argv[1:]:
