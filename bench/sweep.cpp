@@ -1,6 +1,7 @@
 #include "bench/sweep.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -420,6 +422,21 @@ int print_status(const Sweep& sweep) {
   return kOk;
 }
 
+// One `ocean sweep SPEC` at a time on a sweep folder: a second one would start the runs the
+// first is running (two writers on one run folder). The lock is held until this process and
+// the runs it started have all exited (they inherit the descriptor), so a killed sweep whose
+// runs still go on keeps it too.
+void lock_sweep(const std::string& dir) {
+  fs::create_directories(dir);
+  const std::string path = (fs::path(dir) / "sweep.lock").string();
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0)
+    throw std::runtime_error(dir +
+                             ": another `ocean sweep` or its runs are running this sweep "
+                             "(they hold sweep.lock); wait for them or stop them");
+}
+
 // `ocean sweep run RUN_DIR`: skip a finished run, resume one with a checkpoint, else start it
 // from its config.json.
 int run_one(const std::string& dir) {
@@ -818,6 +835,7 @@ int sweep_command(std::span<char*> args) {
   }
   return guarded([&] {
     const Sweep sweep = load_sweep_spec(args[0], dir);
+    lock_sweep(sweep.dir);
     prepare_sweep(sweep);
     std::fprintf(stderr, "sweep %s: %zu runs in %s\n", sweep.name.c_str(), sweep.runs.size(),
                  sweep.dir.c_str());

@@ -3,8 +3,10 @@
 // started again ends with metrics equal to an uninterrupted one.
 #include "bench/sweep.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -243,6 +245,24 @@ TEST(LocalBackend, RaisingNumIterationsExtendsAFinishedSweep) {
               std::string::npos)
         << e.what();
   }
+}
+
+// While one `ocean sweep` holds a sweep folder, a second one on it is refused before it writes
+// anything there; once the first is gone, it runs.
+TEST(LocalBackend, ASecondSweepOnTheSameFolderIsRefused) {
+  const fs::path dir = fresh_dir("lock");
+  const fs::path spec =
+      write_spec(dir, R"("axes": {"seed": [1]}, "overrides": {"num_iterations": 2})");
+  fs::create_directories(dir / "sweep");
+  const int fd = open((dir / "sweep/sweep.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ(run_ocean({"sweep", spec.string()}), 1);
+  EXPECT_FALSE(fs::exists(dir / "sweep/sweep.json"));
+  EXPECT_FALSE(fs::exists(dir / "sweep/runs"));
+  close(fd);
+  EXPECT_EQ(run_ocean({"sweep", spec.string()}), 0);
+  EXPECT_TRUE(fs::exists(dir / "sweep/runs/seed-1/metrics.csv"));
 }
 
 }  // namespace
