@@ -36,6 +36,8 @@ claim results/main_figure/humanoid-multi-goal \
   "Humanoid-Multi-Goal (radius 2), 1x budget (35 its, 14,000 updates)" "${HUMANOID[@]}"
 claim results/appendix/cheetah-multi-direc-complex \
   "Cheetah-Multi-Direc-Complex (appendix), 1x budget (40 its, 16,000 updates)" 'ocean>pearl'
+claim results/appendix/cheetah-multi-vel-0-5 \
+  "Cheetah-Multi-Vel(0, 5) (appendix), 1x budget (415 its, 166,000 updates)" 'ocean=pearl'
 claim results/appendix/humanoid-multi-goal-0.5 \
   "Humanoid-Multi-Goal-r, radius 0.5 (appendix), 1x budget of radius 2 (35 its, 14,000 updates)" \
   'ocean>pearl'
