@@ -15,16 +15,19 @@ namespace ocean {
 
 /// One gradient step's data: per task of the meta-batch, a context batch and an RL batch.
 struct MetaBatch {
-  int tasks = 0;              // T
-  int context_rows = 0;       // n per task
-  int rl_rows = 0;            // B per task
-  int trajectory_length = 0;  // > 0: each task's B rl rows are whole trajectories of this
-                              // length, in order (agents that train on trajectories)
-  std::vector<int> trajectory_lengths;  // each trajectory's own length (<= trajectory_length:
-                                        // the rows after an early termination are padding);
-                                        // empty: all full length
-  nn::Mat context;            // (T * n, context_dim), task-major
-  TransitionBatch rl;         // (T * B, ...), task-major
+  int tasks = 0;         // T
+  int context_rows = 0;  // n per task
+  int rl_rows = 0;       // B per task
+  // Agents that train on trajectories (OCEAN): `rl` holds K whole trajectories per task of
+  // trajectory_length L rows each, in order (trajectory i = task * K + k starts at row i L),
+  // and rl_index names the T B rows the RL losses use, task-major, drawn from valid steps.
+  int trajectory_length = 0;            // L (0: rl holds the T B rows themselves)
+  int trajectories_per_task = 0;        // K
+  std::vector<int> trajectory_lengths;  // (T K) each trajectory's own length <= L (the rows
+                                        // after an early termination are padding); empty: all L
+  std::vector<int> rl_index;            // (T B) rows of rl: the RL losses' transitions
+  nn::Mat context;                      // (T * n, context_dim), task-major
+  TransitionBatch rl;                   // (T * B, ...) or (T * K * L, ...), task-major
 };
 
 /// Scalar diagnostics of one gradient step, by name (losses, KL, alpha, ...).

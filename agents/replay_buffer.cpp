@@ -87,8 +87,8 @@ void ReplayBuffer::sample(Rng& rng, int n, TransitionBatch& out, int row) const 
   for (int k = 0; k < n; ++k) copy_transition(rng.below(size_), out, row + k);
 }
 
-void ReplayBuffer::sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out,
-                                       int row, int* lengths) const {
+void ReplayBuffer::sample_trajectories(Rng& rng, int n, int length, TransitionBatch& out, int row,
+                                       int* lengths) const {
   if (trajectories_.empty())
     throw std::logic_error("ReplayBuffer::sample_trajectories: no stored trajectory");
   for (int k = 0; k < n; ++k) {
@@ -102,6 +102,17 @@ void ReplayBuffer::sample_trajectories(Rng& rng, int n, int length, TransitionBa
       copy_transition((s.start + std::min(size_t(t), s.length - 1)) % capacity_, out,
                       row + k * length + t);
     lengths[k] = int(s.length);
+  }
+}
+
+void sample_valid_steps(Rng& rng, std::span<const int> lengths, int length, int first_row,
+                        int per_trajectory, int* index) {
+  for (size_t k = 0; k < lengths.size(); ++k) {
+    if (lengths[k] < 1 || lengths[k] > length)
+      throw std::logic_error("sample_valid_steps: a trajectory length is out of range");
+    const int start = first_row + int(k) * length;
+    for (int m = 0; m < per_trajectory; ++m)
+      *index++ = start + int(rng.below(uint64_t(lengths[k])));
   }
 }
 

@@ -42,6 +42,13 @@ struct TransitionBatch {
   void gather_rows(const TransitionBatch& from, std::span<const int> rows);
 };
 
+/// OCEAN's RL rows (rlkit's `random_batch` with `traj_batch_size`): for each of the
+/// trajectories k = 0..lengths.size()-1, stored `length` rows apart from row `first_row` on,
+/// `per_trajectory` of its valid steps (0..lengths[k]-1) drawn uniformly with replacement;
+/// index gets their rows, trajectory by trajectory. Padding after an early end is never drawn.
+void sample_valid_steps(Rng& rng, std::span<const int> lengths, int length, int first_row,
+                        int per_trajectory, int* index);
+
 class ReplayBuffer {
  public:
   /// Room for `capacity` transitions (allocated as it fills, never beyond capacity).

@@ -117,6 +117,29 @@ TEST(ReplayBuffer, SamplesAreUniformOverStoredTransitions) {
   for (int c : counts) EXPECT_NEAR(c, 2000, 4 * std::sqrt(2000 * 0.9));  // 4 sigma
 }
 
+// OCEAN's RL rows: per trajectory, `per` steps uniform over its valid steps, never padding.
+TEST(ReplayBuffer, ValidStepsAreDrawnUniformlyAndNeverFromPadding) {
+  const int L = 8, per = 6000;
+  const std::vector<int> lengths = {8, 3};  // the second trajectory fell after 3 steps
+  std::vector<int> index(size_t(2 * per));
+  Rng rng(4);
+  sample_valid_steps(rng, lengths, L, 16, per, index.data());
+  for (int k = 0; k < 2; ++k) {
+    std::vector<int> counts(size_t(L), 0);
+    for (int m = 0; m < per; ++m) {
+      const int r = index[size_t(k * per + m)] - 16 - k * L;  // step within trajectory k
+      ASSERT_GE(r, 0);
+      ASSERT_LT(r, lengths[size_t(k)]) << "trajectory " << k << " drew padding";
+      ++counts[size_t(r)];
+    }
+    const double p = 1.0 / lengths[size_t(k)], mean = per * p;
+    for (int s = 0; s < lengths[size_t(k)]; ++s)  // 4 sigma
+      EXPECT_NEAR(counts[size_t(s)], mean, 4 * std::sqrt(mean * (1 - p))) << k << " " << s;
+  }
+  const std::vector<int> bad = {9};
+  EXPECT_THROW(sample_valid_steps(rng, bad, L, 0, 1, index.data()), std::logic_error);
+}
+
 TEST(ReplayBuffer, CheckpointRoundTripAndTruncation) {
   ReplayBuffer a(2, 1, 10), b(2, 1, 10);
   add_trajectory(a, 1, 4);

@@ -45,11 +45,13 @@ Rl2Net<T>::Rl2Net(const Rl2Config& config, Rng& rng)
       l = nn::LstmCell<T>(in, H, rng, name);
   };
   make_cell(gru, lstm, "rl2/policy_cell");
+  if (cell == Rl2Cell::kLstm) lstm.set_forget_bias(T(1));  // ProMP's TF LSTMCell
   head = nn::Linear<T>(H, config.act_dim, true, rng, "rl2/policy_head");
   log_std.name = "rl2/log_std";
   log_std.value.setConstant(1, config.act_dim, T(std::log(config.init_std)));
   if (has_value) {
     make_cell(value_gru, value_lstm, "rl2/value_cell");
+    if (cell == Rl2Cell::kLstm) value_lstm.set_forget_bias(T(1));
     value_head = nn::Linear<T>(H, 1, true, rng, "rl2/value_head");
   }
 }
@@ -199,11 +201,17 @@ void Rl2Agent::observe_trials(const float* rewards, const uint8_t* episode_end) 
   for (int i = 0; i < int(x_.rows()); ++i) {
     x_(i, O + A) = config_.reward_input ? rewards[i] : 0.0f;
     x_(i, O + A + 1) = episode_end[i] ? 1.0f : 0.0f;
+    if (episode_end[i] && config_.zero_boundary_input) x_.row(i).segment(O, A + 2).setZero();
   }
 }
 
 void Rl2Agent::start_trajectory(Rng&) {
-  if (trial_started_) x_(0, config_.obs_dim + config_.act_dim + 1) = 1.0f;
+  const int O = config_.obs_dim, A = config_.act_dim;
+  if (!trial_started_) return;
+  if (config_.zero_boundary_input)
+    x_.row(0).segment(O, A + 2).setZero();
+  else
+    x_(0, O + A + 1) = 1.0f;
 }
 
 void Rl2Agent::act(const float* obs, bool deterministic, Rng& rng, float* action) {
@@ -233,7 +241,8 @@ void Rl2Agent::prepare(const TrialBatch& b) {
     for (int t = 0; t < b.steps[size_t(n)]; ++t) {
       const int r = n * L + t;
       xin_.row(r).head(O) = b.obs.row(r);
-      if (t > 0) {
+      const bool boundary = config_.zero_boundary_input && b.episode_step[size_t(r)] == 0;
+      if (t > 0 && !boundary) {  // else the zeros of the reset observation
         xin_.row(r).segment(O, A) = b.act.row(r - 1);
         xin_(r, O + A) = config_.reward_input ? b.reward[size_t(r - 1)] : 0.0f;
         xin_(r, O + A + 1) = b.episode_end[size_t(r - 1)] ? 1.0f : 0.0f;

@@ -44,6 +44,9 @@ struct Rl2Config {
   Rl2Baseline baseline = Rl2Baseline::kLinear;
   bool fit_per_task = false;          // linear baseline: one fit per task (ProMP), else per batch
   bool normalize_advantages = false;  // standardise advantages per task (ProMP)
+  // An episode's first step inside a trial: zeros (true; ProMP's and garage's RL2Env.reset:
+  // [obs, 0, 0, 0]) or the previous episode's last action and reward with done 1 (false).
+  bool zero_boundary_input = true;
 };
 
 /// The networks: the policy's cell and linear mean head, a state-independent log-std, and (for
@@ -99,7 +102,8 @@ class Rl2Agent : public OnPolicyAgent {
   void reset_belief() override { begin_trials(1); }
   void infer_posterior(const nn::Mat&) override {}  // RL2's memory is its hidden state
   void infer_posterior_from_online_context() override {}
-  /// A new episode of the trial: the hidden state is kept; the done input becomes 1.
+  /// A new episode of the trial: the hidden state is kept; the previous-step inputs become
+  /// zeros (zero_boundary_input) or carry the done flag 1.
   void start_trajectory(Rng& rng) override;
   void act(const float* obs, bool deterministic, Rng& rng, float* action) override;
   void observe(const float* obs, const float* action, float reward, const float* next_obs,

@@ -144,44 +144,70 @@ TEST(Rl2Agent, HiddenStateResetAtTrialStartsOnly) {
 
 // The update replays each trial exactly as it was lived: the policy means on the prepared
 // inputs (hidden state from zero at the trial start, carried over the episode boundary, the
-// previous action, reward and done as inputs) equal the deterministic actions taken.
+// previous action, reward and done as inputs) equal the deterministic actions taken. At an
+// episode's first step inside the trial those inputs are zeros (the references' reset
+// observation), or the last episode's action and reward with done 1.
 TEST(Rl2Agent, TrainingReplaysTheTrialsAsCollected) {
-  for (Rl2Cell cell : {Rl2Cell::kGru, Rl2Cell::kLstm}) {
-    Rng init(7);
-    Rl2Agent agent(small(cell, Rl2Baseline::kLinear), init);
-    Rng rng(8);
-    const int N = 3, E = 2, T = 4, L = E * T;
-    TrialBatch b;
-    b.resize(N, L, kObs, kAct);
-    agent.begin_trials(N);
-    std::vector<float> obs(N * kObs), act(N * kAct), rew(N);
-    std::vector<uint8_t> end(N);
-    for (int s = 0; s < L; ++s) {
-      for (float& o : obs) o = float(rng.uniform(-1, 1));
-      agent.act_trials(obs.data(), true, rng, act.data());
-      for (int n = 0; n < N; ++n) {
-        const int r = n * L + s;
-        for (int j = 0; j < kObs; ++j) b.obs(r, j) = obs[size_t(n * kObs + j)];
-        for (int j = 0; j < kAct; ++j) b.act(r, j) = act[size_t(n * kAct + j)];
-        rew[size_t(n)] = b.reward[size_t(r)] = float(rng.normal());
-        end[size_t(n)] = b.episode_end[size_t(r)] = (s % T) == T - 1;
-        b.episode_step[size_t(r)] = s % T;
-        b.steps[size_t(n)] = s + 1;
+  for (const bool zeros : {true, false})
+    for (Rl2Cell cell : {Rl2Cell::kGru, Rl2Cell::kLstm}) {
+      Rng init(7);
+      Rl2Config config = small(cell, Rl2Baseline::kLinear);
+      config.zero_boundary_input = zeros;
+      Rl2Agent agent(config, init);
+      Rng rng(8);
+      const int N = 3, E = 2, T = 4, L = E * T;
+      TrialBatch b;
+      b.resize(N, L, kObs, kAct);
+      agent.begin_trials(N);
+      std::vector<float> obs(N * kObs), act(N * kAct), rew(N);
+      std::vector<uint8_t> end(N);
+      for (int s = 0; s < L; ++s) {
+        for (float& o : obs) o = float(rng.uniform(-1, 1));
+        agent.act_trials(obs.data(), true, rng, act.data());
+        for (int n = 0; n < N; ++n) {
+          const int r = n * L + s;
+          for (int j = 0; j < kObs; ++j) b.obs(r, j) = obs[size_t(n * kObs + j)];
+          for (int j = 0; j < kAct; ++j) b.act(r, j) = act[size_t(n * kAct + j)];
+          rew[size_t(n)] = b.reward[size_t(r)] = float(rng.normal());
+          end[size_t(n)] = b.episode_end[size_t(r)] = (s % T) == T - 1;
+          b.episode_step[size_t(r)] = s % T;
+          b.steps[size_t(n)] = s + 1;
+        }
+        agent.observe_trials(rew.data(), end.data());
       }
-      agent.observe_trials(rew.data(), end.data());
+      agent.prepare(b);
+      PpoInputs<float> mb;
+      const std::vector<int> idx = {2, 0, 1};
+      agent.minibatch(idx, mb);
+      nn::Tape<float> tape;
+      const nn::Mat mean =
+          tape.value(rl2_sequence(tape, agent.net(), false, tape.input(mb.x), mb.M, mb.Lm, 0));
+      for (int t = 0; t < L; ++t)
+        for (int m = 0; m < N; ++m)
+          for (int j = 0; j < kAct; ++j)
+            EXPECT_NEAR(mean(t * N + m, j), b.act(idx[size_t(m)] * L + t, j), 1e-5)
+                << "cell " << int(cell) << " step " << t << " zeros " << zeros;
+      // Step T opens the second episode: previous action, reward and done.
+      const auto boundary = mb.x.row(T * N + 1).segment(kObs, kAct + 2);
+      if (zeros) {
+        EXPECT_EQ(boundary.norm(), 0.0f);
+      } else {
+        EXPECT_EQ(boundary(kAct + 1), 1.0f);
+        EXPECT_EQ(boundary(0), b.act(0 * L + T - 1, 0));
+      }
     }
-    agent.prepare(b);
-    PpoInputs<float> mb;
-    const std::vector<int> idx = {2, 0, 1};
-    agent.minibatch(idx, mb);
-    nn::Tape<float> tape;
-    const nn::Mat mean =
-        tape.value(rl2_sequence(tape, agent.net(), false, tape.input(mb.x), mb.M, mb.Lm, 0));
-    for (int t = 0; t < L; ++t)
-      for (int m = 0; m < N; ++m)
-        for (int j = 0; j < kAct; ++j)
-          EXPECT_NEAR(mean(t * N + m, j), b.act(idx[size_t(m)] * L + t, j), 1e-5)
-              << "cell " << int(cell) << " step " << t;
+}
+
+// RL2's LSTM starts with forget-gate bias 1 (ProMP's TensorFlow LSTMCell, forget_bias 1.0).
+TEST(Rl2Agent, LstmForgetGateBiasStartsAtOne) {
+  Rng init(3);
+  Rl2Agent agent(small(Rl2Cell::kLstm, Rl2Baseline::kRecurrent), init);
+  nn::ParamList<float> p;
+  agent.net().lstm.params(p);  // weight_ih, bias_ih, weight_hh, bias_hh; gates i, f, g, o
+  const int H = 5;
+  for (int j = 0; j < H; ++j) {
+    EXPECT_EQ(p[1]->value(0, H + j) + p[3]->value(0, H + j), 1.0f);
+    EXPECT_NE(p[1]->value(0, j), 1.0f);  // the other gates keep their draws
   }
 }
 

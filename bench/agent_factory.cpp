@@ -65,6 +65,7 @@ std::unique_ptr<MetaAgent> make_rl2(const Config& c, int obs_dim, int act_dim, R
   a.baseline = c.rl2_baseline == "recurrent" ? Rl2Baseline::kRecurrent : Rl2Baseline::kLinear;
   a.fit_per_task = c.rl2_baseline_fit == "task";
   a.normalize_advantages = c.rl2_normalize_advantages;
+  a.zero_boundary_input = c.rl2_boundary_input == "zeros";
   return std::make_unique<Rl2Agent>(a, rng);
 }
 

@@ -74,6 +74,9 @@ std::vector<Field> fields(Config& c) {
       {"rl2_entropy", &c.rl2_entropy, "RL2: weight of the policy entropy subtracted from the loss"},
       {"rl2_init_std", &c.rl2_init_std, "RL2: initial action std"},
       {"rl2_reward_input", &c.rl2_reward_input, "RL2: false zeroes the previous-reward input"},
+      {"rl2_boundary_input", &c.rl2_boundary_input,
+       "RL2: an episode's first step inside a trial gets zeros as previous action, reward and "
+       "done (ProMP's and garage's reset observation) | previous (the last episode's, done 1)"},
       {"num_iterations", &c.num_iterations, "meta-training iterations"},
       {"num_initial_steps", &c.num_initial_steps, "steps per train task before training"},
       {"num_tasks_sample", &c.num_tasks_sample, "tasks collected per iteration"},
@@ -85,6 +88,9 @@ std::vector<Field> fields(Config& c) {
       {"meta_batch", &c.meta_batch, "tasks per gradient step"},
       {"batch_size", &c.batch_size, "RL transitions per task per gradient step"},
       {"embedding_batch_size", &c.embedding_batch_size, "context transitions per task"},
+      {"traj_batch_size", &c.traj_batch_size,
+       "OCEAN: trajectories per task the local encoder runs over; batch_size / traj_batch_size "
+       "RL rows are drawn from each one's valid steps"},
       {"max_path_length", &c.max_path_length,
        "trajectory cap; a value below the task's episode length is refused"},
       {"sample_tasks_with_replacement", &c.sample_tasks_with_replacement,
@@ -218,6 +224,7 @@ void validate(const Config& c) {
   one_of(c.rl2_credit, "rl2_credit", "trial", "episode");
   one_of(c.rl2_baseline, "rl2_baseline", "linear", "recurrent");
   one_of(c.rl2_baseline_fit, "rl2_baseline_fit", "batch", "task");
+  one_of(c.rl2_boundary_input, "rl2_boundary_input", "zeros", "previous");
   require(c.episodes_per_trial >= 1, "episodes_per_trial", "must be at least 1");
   require(c.rl2_hidden > 0, "rl2_hidden", "must be positive");
   require(c.rl2_trials > 0, "rl2_trials", "must be positive");
@@ -272,6 +279,9 @@ void validate(const Config& c) {
   positive(c.meta_batch, "meta_batch");
   positive(c.batch_size, "batch_size");
   positive(c.embedding_batch_size, "embedding_batch_size");
+  positive(c.traj_batch_size, "traj_batch_size");
+  require(c.batch_size % c.traj_batch_size == 0, "traj_batch_size",
+          "must divide batch_size " + std::to_string(c.batch_size));
   positive(c.max_path_length, "max_path_length");
   positive(c.replay_buffer_size, "replay_buffer_size");
   positive(c.num_evals, "num_evals");
@@ -322,6 +332,8 @@ Config load_config(const std::string& path, int depth) {
 
 }  // namespace
 
-Config load_config(const std::string& path) { return load_config(path, 0); }
+Config load_config(const std::string& path) {
+  return load_config(path, 0);
+}
 
 }  // namespace ocean::bench

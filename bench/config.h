@@ -66,6 +66,8 @@ struct Config {
   double rl2_entropy = 0.0;                // RL2: weight of the entropy bonus in the loss
   double rl2_init_std = 1.0;               // RL2: initial action std
   bool rl2_reward_input = true;            // RL2: false zeroes the previous-reward input
+  std::string rl2_boundary_input = "zeros";  // RL2: an episode's first step in a trial sees
+                                             // zeros (ProMP, garage) | previous (last a, r, d=1)
 
   // ---- meta-training loop (PEARL Alg. 1) ----
   int num_iterations = 500;                // meta-training iterations
@@ -78,7 +80,9 @@ struct Config {
   int meta_batch = 16;                     // tasks per gradient step
   int batch_size = 256;                    // RL transitions per task per gradient step
   int embedding_batch_size = 64;           // context transitions per task per gradient step
-  int max_path_length = 200;               // trajectory cap, at least the task's episode length
+  int traj_batch_size = 1;    // OCEAN: whole trajectories per task for the local encoder; the
+                              // batch_size RL rows are drawn from their valid steps
+  int max_path_length = 200;  // trajectory cap, at least the task's episode length
   bool sample_tasks_with_replacement = true;  // PEARL: with; OCEAN: without
   int replay_buffer_size = 1000000;           // transitions kept per task
 

@@ -1,11 +1,14 @@
 #include "bench/micro.h"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "agents/nn/layers.h"
 #include "baselines/context_agent.h"
 #include "baselines/rl2_agent.h"
+#include "bench/agent_factory.h"
 #include "tasks/batch_env.h"
 #include "tasks/registry.h"
 
@@ -16,19 +19,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-ContextAgentConfig pearl_sized() {
-  ContextAgentConfig c;
-  c.obs_dim = 20;
-  c.act_dim = 6;
-  c.global = LatentSpace::from_json(
-      nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":5}])"));
-  c.encoder_size = 200;
-  c.encoder_depth = 3;
-  c.sac.net_size = 300;
-  c.sac.net_depth = 3;
-  return c;
 }
 
 void fill(nn::Mat& m, Rng& rng) {
@@ -65,29 +55,83 @@ double bare_products_seconds(const std::vector<nn::GemmShape>& shapes, int reps,
   return seconds(t0) / reps;
 }
 
+Config update_config(const std::string& agent, const std::string& sizes) {
+  Config c;
+  c.agent = agent;
+  if (sizes == "pearl") {  // PEARL's own defaults (the first version of this benchmark)
+    c.meta_batch = 16;
+    c.batch_size = 256;
+    c.embedding_batch_size = 100;
+    c.latent = nlohmann::json::parse(R"([{"family":"gaussian","groups":1,"dim":5}])");
+  } else {
+    // claim: the claim sweeps' keys (calib-cheetah-multi-direc.json); paper: the paper presets'
+    // (results/presets/paper/_mujoco.json, _cheetah-*.json).
+    const bool claim = sizes == "claim";
+    c.net_size = claim ? 64 : 300;
+    c.net_depth = claim ? 2 : 3;
+    c.encoder_size = claim ? 64 : 300;
+    c.encoder_depth = claim ? 2 : 3;
+    c.local_hidden = claim ? 64 : 300;
+    c.meta_batch = claim ? 5 : 10;
+    c.batch_size = claim ? 128 : 256;
+    c.embedding_batch_size = claim ? 64 : 256;
+    c.product = "weighted";
+    const bool ocean = agent.rfind("ocean", 0) == 0;
+    c.latent =
+        nlohmann::json::parse(ocean ? R"([{"family":"dirichlet","groups":2,"dim":3,"alpha0":0.8}])"
+                                    : R"([{"family":"gaussian","groups":1,"dim":12}])");
+    c.local_latent = nlohmann::json::parse(R"([{"family":"categorical","groups":2,"dim":3}])");
+    c.temporal_resolution = 100;
+    c.tr_input = "block";
+  }
+  return c;
+}
+
 }  // namespace
 
-UpdateBench bench_update(int threads, int updates) {
+UpdateBench bench_update(const std::string& agent_name, const std::string& sizes, int threads,
+                         int updates, int rows_per_task) {
+  if (sizes != "pearl" && sizes != "claim" && sizes != "paper")
+    throw std::invalid_argument("--sizes: '" + sizes + "' is not pearl, claim or paper");
+  if (agent_name != "pearl" && agent_name != "stochastic-pearl" &&
+      agent_name.rfind("ocean", 0) != 0)
+    throw std::invalid_argument("--agent: '" + agent_name +
+                                "' is not pearl, stochastic-pearl, ocean, ocean-rnn or "
+                                "ocean-no-global");
   nn::set_num_threads(threads);
+  const int O = 20, A = 6, L = 500;  // the cheetah's dims and the paper's episodes
+  Config c = update_config(agent_name, sizes);
+  if (rows_per_task > 0) c.batch_size = rows_per_task;
   Rng rng(1);
-  ContextAgent agent(pearl_sized(), rng);
+  std::unique_ptr<MetaAgent> agent = make_agent(c, O, A, rng);
+  const int T = c.meta_batch, B = c.batch_size, n = c.embedding_batch_size;
   MetaBatch b;
-  b.tasks = 16;
-  b.context_rows = 100;
-  b.rl_rows = 256;
-  b.context.resize(16 * 100, agent.context_dim());
-  b.rl.resize(16 * 256, 20, 6);
+  b.tasks = T;
+  b.context_rows = n;
+  b.rl_rows = B;
+  int rows = T * B;
+  if (agent->trains_on_trajectories()) {  // OCEAN: one trajectory per task, B drawn steps
+    b.trajectory_length = L;
+    b.trajectories_per_task = 1;
+    b.trajectory_lengths.assign(size_t(T), L);
+    b.rl_index.resize(size_t(T * B));
+    sample_valid_steps(rng, b.trajectory_lengths, L, 0, B, b.rl_index.data());
+    rows = T * L;
+  }
+  b.context.resize(T * n, agent->context_dim());
+  b.rl.resize(rows, O, A);
   fill(b.context, rng);
-  for (nn::Mat* m : {&b.rl.obs, &b.rl.act, &b.rl.reward, &b.rl.next_obs}) fill(*m, rng);
+  for (nn::Mat* m : {&b.rl.obs, &b.rl.act, &b.rl.reward, &b.rl.next_obs, &b.rl.task_reward})
+    fill(*m, rng);
   b.rl.terminal.setZero();
 
   std::vector<nn::GemmShape> shapes;
   nn::record_gemm_shapes(&shapes);
-  agent.train(b, rng);  // warm-up, and the list of products one update makes
+  agent->train(b, rng);  // warm-up, and the list of products one update makes
   nn::record_gemm_shapes(nullptr);
-  agent.train(b, rng);
+  agent->train(b, rng);
   const auto t0 = Clock::now();
-  for (int i = 0; i < updates; ++i) agent.train(b, rng);
+  for (int i = 0; i < updates; ++i) agent->train(b, rng);
   const double update_s = seconds(t0) / updates;
 
   double flops = 0;
@@ -95,7 +139,13 @@ UpdateBench bench_update(int threads, int updates) {
   nn::set_num_threads(1);
 
   UpdateBench r;
+  r.agent = agent_name;
+  r.sizes = sizes;
+  r.tasks = T;
+  r.rows = B;
+  r.net = std::to_string(c.net_size) + "x" + std::to_string(c.net_depth);
   r.ms_per_update = update_s * 1e3;
+  r.raw_ms = raw_s * 1e3;
   r.gflop_per_update = flops / 1e9;
   r.gflops = flops / update_s / 1e9;
   r.raw_gflops = flops / raw_s / 1e9;
@@ -110,10 +160,9 @@ double bench_rollout(int steps) {
   const tasks::TaskSet set = family->sample_tasks(0);
   std::unique_ptr<tasks::Env> env = family->make_env(set.train[0]);
   Rng rng(2);
-  ContextAgentConfig c = pearl_sized();
-  c.obs_dim = env->obs_dim();
-  c.act_dim = env->act_dim();
-  ContextAgent agent(c, rng);
+  std::unique_ptr<MetaAgent> pearl =
+      make_agent(update_config("pearl", "pearl"), env->obs_dim(), env->act_dim(), rng);
+  MetaAgent& agent = *pearl;
   std::vector<float> obs(env->obs_dim()), next(env->obs_dim()), act(env->act_dim());
   auto loop = [&](int n) {
     uint64_t episode = 0;

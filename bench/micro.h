@@ -3,20 +3,33 @@
 // against the bare matrix products it is made of (timed in the same process), and the
 // agent + env rollout loop on the cheetah; RL2's rollout and PPO update.
 
+#include <string>
+
 namespace ocean::bench {
 
 struct UpdateBench {
-  double ms_per_update = 0;  // one ContextAgent::train call
+  std::string agent, sizes, net;
+  int tasks = 0, rows = 0;   // meta-batch and RL rows per task
+  double ms_per_update = 0;  // one MetaAgent::train call
+  double raw_ms = 0;         // its matrix products, bare, back to back
   double gflops = 0;         // its matrix-product FLOPs / its time
-  double raw_gflops = 0;     // the same products, bare, back to back
+  double raw_gflops = 0;     // the same products, bare
   double fraction = 0;       // gflops / raw_gflops (floor 0.6)
   double gflop_per_update = 0;
   int products = 0;  // matrix products in one update
 };
 
-/// PEARL-sized update: meta-batch 16 x 256 transitions, context 100 per task, obs 20, act 6,
-/// Gaussian latent 5, networks 300x3, encoder 200x3, SAC v1; `updates` timed after a warm-up.
-UpdateBench bench_update(int threads, int updates);
+/// One gradient step of `agent` (pearl | stochastic-pearl | ocean | ocean-rnn |
+/// ocean-no-global) on the cheetah's dims (obs 20, act 6, 500-step trajectories) at `sizes`:
+/// pearl (PEARL's defaults: meta-batch 16 x 256, context 100, Gaussian latent 5, networks 300x3,
+/// encoder 200x3), claim (the claim sweeps': 5 x 128, context 64, 64x2 networks and encoder,
+/// H 64) or paper (the paper presets': 10 x 256, context 256, 300x3, H 300); the paper's
+/// latents (Gaussian 12, OCEAN's Dirichlet and categorical, tr 100 blocks) at claim and paper.
+/// `updates` timed after a warm-up, then the same products bare. rows_per_task > 0 replaces
+/// the sizes' RL rows per task (OCEAN at 500 on the cheetah: every row of one trajectory, its
+/// batch before traj_batch_size). Throws std::invalid_argument naming a bad agent or sizes.
+UpdateBench bench_update(const std::string& agent, const std::string& sizes, int threads,
+                         int updates, int rows_per_task = 0);
 
 /// Agent + env steps per second on cheetah-vel (PEARL's agent, one thread, stochastic actions).
 double bench_rollout(int steps);

@@ -178,10 +178,11 @@ int eval_command(std::span<char*> args) {
                  [&] { return report(*ocean::bench::Trainer::open(args[0]), trajectories); });
 }
 
-// ocean bench update [--threads N] [--updates K] | ocean bench rollout [--steps N] |
-// ocean bench rl2 [--threads N] [--iterations K]
+// ocean bench update [--agent A] [--sizes S] [--threads N] [--updates K] |
+// ocean bench rollout [--steps N] | ocean bench rl2 [--threads N] [--iterations K]
 int bench_command(std::span<char*> args) {
-  int threads = 1, updates = 10, steps = 20000, iterations = 2;
+  int threads = 1, updates = 10, steps = 20000, iterations = 2, rows = 0;
+  std::string agent = "pearl", sizes = "pearl";
   for (size_t i = 1; i + 1 < args.size(); i += 2) {
     const std::string_view flag = args[i];
     const int value = std::atoi(args[i + 1]);
@@ -193,36 +194,51 @@ int bench_command(std::span<char*> args) {
       steps = value;
     else if (flag == "--iterations")
       iterations = value;
+    else if (flag == "--agent")
+      agent = args[i + 1];
+    else if (flag == "--sizes")
+      sizes = args[i + 1];
+    else if (flag == "--rows")
+      rows = value;
     else {
       std::fprintf(stderr, "ocean bench: unknown flag '%s'\n", args[i]);
       return kUsageError;
     }
   }
   if (args.empty() || (args.size() % 2) == 0 || threads < 1 || updates < 1 || steps < 1 ||
-      iterations < 1) {
-    std::fprintf(stderr,
-                 "usage: ocean bench update [--threads N] [--updates K] | ocean bench "
-                 "rollout [--steps N] | ocean bench rl2 [--threads N] [--iterations K]\n");
+      iterations < 1 || rows < 0) {
+    std::fprintf(
+        stderr,
+        "usage: ocean bench update [--agent pearl|stochastic-pearl|ocean|ocean-rnn|"
+        "ocean-no-global] [--sizes pearl|claim|paper] [--rows B] [--threads N] [--updates K] | "
+        "ocean bench rollout [--steps N] | ocean bench rl2 [--threads N] "
+        "[--iterations K]\n");
     return kUsageError;
   }
   const std::string_view what = args[0];
   if (what == "update") {
-    const ocean::bench::UpdateBench r = ocean::bench::bench_update(threads, updates);
-    std::printf(
-        "PEARL-sized update (meta-batch 16 x 256, context 100, obs 20, act 6, latent 5, "
-        "nets 300x3, encoder 200x3), %d thread%s:\n",
-        threads, threads == 1 ? "" : "s");
-    std::printf(
-        "  %.2f ms per update, %d products, %.2f GFLOP; %.1f GFLOP/s vs %.1f GFLOP/s for "
-        "the bare products: %.2f of the limit (floor 0.6)\n",
-        r.ms_per_update, r.products, r.gflop_per_update, r.gflops, r.raw_gflops, r.fraction);
-    nlohmann::json j = {{"ms_per_update", r.ms_per_update},
-                        {"gflops", r.gflops},
-                        {"raw_gflops", r.raw_gflops},
-                        {"fraction_of_raw", r.fraction},
-                        {"threads", threads}};
-    std::printf("%s\n", j.dump().c_str());
-    return kOk;
+    return guarded("bench update", [&] {
+      const ocean::bench::UpdateBench r =
+          ocean::bench::bench_update(agent, sizes, threads, updates, rows);
+      std::printf("%s update at %s sizes (meta-batch %d x %d rows, nets %s), %d thread%s:\n",
+                  r.agent.c_str(), r.sizes.c_str(), r.tasks, r.rows, r.net.c_str(), threads,
+                  threads == 1 ? "" : "s");
+      std::printf(
+          "  %.2f ms per update, %d products, %.3f GFLOP; %.1f GFLOP/s vs %.1f GFLOP/s for "
+          "the bare products (%.2f ms): %.2f of the limit\n",
+          r.ms_per_update, r.products, r.gflop_per_update, r.gflops, r.raw_gflops, r.raw_ms,
+          r.fraction);
+      nlohmann::json j = {{"agent", r.agent},
+                          {"sizes", r.sizes},
+                          {"ms_per_update", r.ms_per_update},
+                          {"raw_ms", r.raw_ms},
+                          {"gflops", r.gflops},
+                          {"raw_gflops", r.raw_gflops},
+                          {"fraction_of_raw", r.fraction},
+                          {"threads", threads}};
+      std::printf("%s\n", j.dump().c_str());
+      return kOk;
+    });
   }
   if (what == "rollout") {
     const double sps = ocean::bench::bench_rollout(steps);

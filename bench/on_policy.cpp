@@ -1,6 +1,7 @@
 // The trainer's on-policy branch (RL2): each iteration runs `rl2_trials` trials of
-// `episodes_per_trial` episodes side by side on a BatchEnv, each on a train task drawn (with
-// replacement) from the fixed train set, and hands them to the agent's update. Everything else
+// `episodes_per_trial` episodes side by side on a BatchEnv, each on a train task drawn from the
+// fixed train set (with replacement or not, as sample_tasks_with_replacement says), and hands
+// them to the agent's update. Everything else
 // (evaluation, metrics, checkpoints, resume, the progress line) is the trainer's shared code.
 #include <chrono>
 #include <stdexcept>
@@ -22,9 +23,8 @@ void Trainer::init_on_policy() {
 double Trainer::collect_trials() {
   tasks::BatchEnv& envs = *trial_envs_;
   const int N = trials_.trials, L = trials_.length, O = envs.obs_dim(), A = envs.act_dim();
-  const int num_train = int(task_set_.train.size());
   for (int i = 0; i < N; ++i) {
-    const int task = int(rng_tasks_.below(uint64_t(num_train)));
+    const int task = draw_task();  // with replacement or not, as the off-policy agents
     trials_.task[size_t(i)] = task;
     trials_.steps[size_t(i)] = 0;
     envs.env(i).set_task(task_set_.train[size_t(task)]);
@@ -108,12 +108,12 @@ void Trainer::on_policy_iteration(Row& metrics, Row& timing) {
   timing["updates_per_second"] = updates / std::max(train_s, 1e-9);
 }
 
-void Trainer::evaluate_stochastic(Row& metrics, uint64_t seed) {
-  const Evaluation e = evaluate(task_set_.test, seed, nullptr, false);
-  metrics["test_return_stochastic"] = e.final_return();
+void Trainer::evaluate_mean_action(Row& metrics, uint64_t seed) {
+  const Evaluation e = evaluate(task_set_.test, seed, nullptr, true);
+  metrics["test_return_mean_action"] = e.final_return();
   const std::vector<double> by = e.by_trajectory();
   for (size_t k = 0; k < by.size(); ++k)
-    metrics["test_return_stochastic_traj" + std::to_string(k)] = by[k];
+    metrics["test_return_mean_action_traj" + std::to_string(k)] = by[k];
 }
 
 }  // namespace ocean::bench

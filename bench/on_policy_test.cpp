@@ -58,9 +58,10 @@ TEST(OnPolicy, SameSeedSameMetricsAndResumeEqualsAnUninterruptedRun) {
   EXPECT_EQ(last.at("env_steps"), 3 * 4 * 2 * 20);
   EXPECT_EQ(last.at("train_steps"), 3 * 2 * 2);
   for (const char* k : {"test_return", "test_return_traj0", "test_return_traj1",
-                        "test_return_stochastic", "test_return_stochastic_traj1",
+                        "test_return_mean_action", "test_return_mean_action_traj1",
                         "train_trial_return", "policy_loss", "value_loss", "entropy"})
     EXPECT_TRUE(last.count(k) && std::isfinite(last.at(k))) << k;
+  EXPECT_FALSE(last.count("test_return_traj2"));  // evaluation: the 2-episode trial it trains on
   EXPECT_NE(log.str().find("iter 3/3"), std::string::npos);
 }
 
@@ -82,6 +83,10 @@ TEST(OnPolicy, EpisodesThatEndEarlyAreMasked) {
   EXPECT_GT(m.at("env_steps"), 2 * 2);
   EXPECT_TRUE(std::isfinite(m.at("policy_loss")));
   EXPECT_TRUE(std::isfinite(m.at("approx_kl")));
+  // Evaluated on the trial it trains on: 2 episodes, however early they fall (120 evaluation
+  // steps would hold several fallen episodes).
+  EXPECT_TRUE(m.count("test_return_traj1"));
+  EXPECT_FALSE(m.count("test_return_traj2"));
 }
 
 // The learning test of the RL2 issue, on the two-stage point robot of
@@ -90,8 +95,9 @@ TEST(OnPolicy, EpisodesThatEndEarlyAreMasked) {
 // -14.0) with the RL2 settings of results/two_stage_point_robot/run.sh (the preset's shared
 // lr 1e-3 and gamma 0.9; 32 two-episode trials per iteration, 5 epochs of minibatches of 8
 // trials), 60 iterations (153,600 env steps). RL2 must end above -24 and 6 above the same RL2
-// with its reward input zeroed, which cannot tell the tasks apart. Measured: -17.89 against
-// -38.73.
+// with its reward input zeroed, which cannot tell the tasks apart. Measured with the trial
+// scored as RL2 trains (sampled actions, the trial's last episode): -21.67 against -33.56 (the
+// mean action over 600 steps' episodes gave -17.89 against -38.73).
 double final_return(bool reward_input) {
   Config c = load_config(OCEAN_PRESETS_DIR "/two-stage-point-robot.json");
   for (const char* o : {"agent=rl2", "episodes_per_trial=2", "rl2_trials=32", "rl2_epochs=5",

@@ -123,12 +123,16 @@ Trainer::Trainer(Config config, bool fresh)
     batch_.tasks = config_.meta_batch;
     batch_.context_rows = config_.embedding_batch_size;
     batch_.rl_rows = config_.batch_size;
-    if (agent_->trains_on_trajectories()) {  // OCEAN: ceil(batch / length) whole trajectories
+    int rl_rows = batch_.tasks * batch_.rl_rows;
+    if (agent_->trains_on_trajectories()) {  // OCEAN: traj_batch_size whole trajectories
       batch_.trajectory_length = max_path_;
-      batch_.rl_rows = (config_.batch_size + max_path_ - 1) / max_path_ * max_path_;
+      batch_.trajectories_per_task = config_.traj_batch_size;
+      batch_.trajectory_lengths.resize(size_t(batch_.tasks * config_.traj_batch_size));
+      batch_.rl_index.resize(size_t(batch_.tasks * batch_.rl_rows));
+      rl_rows = batch_.tasks * config_.traj_batch_size * max_path_;
     }
     batch_.context.resize(batch_.tasks * batch_.context_rows, agent_->context_dim());
-    batch_.rl.resize(batch_.tasks * batch_.rl_rows, dims.obs_dim, dims.act_dim);
+    batch_.rl.resize(rl_rows, dims.obs_dim, dims.act_dim);
   }
 
   std::filesystem::create_directories(config_.run_dir);
@@ -164,7 +168,7 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
   const fs::path p(checkpoint);
   if (!fs::exists(p))
     throw std::runtime_error(checkpoint + ": no such checkpoint file or run folder");
-  const fs::path dir = fs::is_directory(p)     ? p
+  const fs::path dir = fs::is_directory(p)   ? p
                        : p.has_parent_path() ? p.parent_path()
                                              : fs::path(".");
   const fs::path ckpt = fs::is_directory(p) ? p / "checkpoint.bin" : p;
@@ -231,7 +235,9 @@ void Trainer::collect(int task, int steps, bool update_posterior, bool add_to_en
 }
 
 Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed,
-                             std::ostream* trajectories, bool deterministic) {
+                             std::ostream* trajectories, std::optional<bool> mean_action) {
+  const bool deterministic = mean_action.value_or(on_policy_ == nullptr);
+  const bool trial = on_policy_ != nullptr;  // RL2: the trial it trains on
   Rng rng(seed);
   Evaluation e;
   std::unique_ptr<tasks::Env> env;
@@ -249,7 +255,8 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
       env->set_task(task);  // each run starts the task's schedule afresh (OCEAN's reset_task)
       std::vector<double> returns;
       agent_->reset_belief();
-      for (int n = 0; n < config_.num_steps_per_eval;) {
+      for (int n = 0; trial ? int(returns.size()) < config_.episodes_per_trial
+                            : n < config_.num_steps_per_eval;) {
         log.run = run;
         log.trajectory = int(returns.size());
         const Rollout r =
@@ -273,11 +280,12 @@ void Trainer::train_step(Row& sums) {
     const int task = int(rng_batch_.below(uint64_t(num_train)));  // PEARL: with replacement
     enc_[task].sample_context(rng_batch_, n, config_.use_next_obs_in_context, batch_.context,
                               k * n);
-    if (batch_.trajectory_length > 0) {
-      const int K = B / batch_.trajectory_length;
-      batch_.trajectory_lengths.resize(size_t(T * K));
-      rl_[task].sample_trajectories(rng_batch_, K, batch_.trajectory_length, batch_.rl, k * B,
-                                    &batch_.trajectory_lengths[size_t(k * K)]);
+    if (batch_.trajectory_length > 0) {  // OCEAN's random_batch with traj_batch_size K
+      const int K = batch_.trajectories_per_task, L = batch_.trajectory_length;
+      int* lengths = &batch_.trajectory_lengths[size_t(k * K)];
+      rl_[task].sample_trajectories(rng_batch_, K, L, batch_.rl, k * K * L, lengths);
+      sample_valid_steps(rng_batch_, std::span<const int>(lengths, size_t(K)), L, k * K * L, B / K,
+                         &batch_.rl_index[size_t(k * B)]);
     } else {
       rl_[task].sample(rng_batch_, B, batch_.rl, k * B);
     }
@@ -285,6 +293,19 @@ void Trainer::train_step(Row& sums) {
   const TrainStats stats = agent_->train(batch_, rng_train_);
   for (const auto& [k, v] : stats) sums[k] += v;
   ++train_steps_;
+}
+
+int Trainer::draw_task() {
+  const int num_train = int(task_set_.train.size());
+  if (config_.sample_tasks_with_replacement) return int(rng_tasks_.below(uint64_t(num_train)));
+  if (task_order_.empty()) {  // OCEAN: without replacement, a fresh shuffled pass when one runs out
+    for (int k = num_train - 1; k >= 0; --k) task_order_.push_back(k);
+    for (int k = num_train - 1; k > 0; --k)
+      std::swap(task_order_[k], task_order_[rng_tasks_.below(uint64_t(k + 1))]);
+  }
+  const int task = task_order_.back();
+  task_order_.pop_back();
+  return task;
 }
 
 // PEARL Alg. 1, lines 3-13: collection into the replay buffers, then the gradient steps.
@@ -300,18 +321,7 @@ void Trainer::off_policy_iteration(Row& metrics, Row& timing) {
       collect(task, config_.num_initial_steps, false, true);
     }
   for (int i = 0; i < config_.num_tasks_sample; ++i) {
-    int task;
-    if (config_.sample_tasks_with_replacement) {
-      task = int(rng_tasks_.below(uint64_t(num_train)));
-    } else {  // OCEAN: without replacement, a fresh shuffled pass when one runs out
-      if (task_order_.empty()) {
-        for (int k = num_train - 1; k >= 0; --k) task_order_.push_back(k);
-        for (int k = num_train - 1; k > 0; --k)
-          std::swap(task_order_[k], task_order_[rng_tasks_.below(uint64_t(k + 1))]);
-      }
-      task = task_order_.back();
-      task_order_.pop_back();
-    }
+    const int task = draw_task();
     visit(task);
     enc_[task].clear();
     if (config_.num_steps_prior > 0) collect(task, config_.num_steps_prior, false, true);
@@ -370,7 +380,7 @@ void Trainer::run(std::ostream& progress, int stop_after) {
                                               task_set_.train.begin() + long(n));
         metrics["train_return"] = evaluate(subset, seed + 1).final_return();
       }
-      if (on_policy_) evaluate_stochastic(metrics, seed + 2);
+      if (on_policy_) evaluate_mean_action(metrics, seed + 2);
     }
     const double eval_s = seconds_since(t2);
     timing["iteration"] = iteration_;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,13 +54,16 @@ class Trainer {
   /// printing a progress line per iteration to `progress`. Throws std::runtime_error naming the
   /// iteration and the loss when a loss is not finite; the last checkpoint stays as it was.
   void run(std::ostream& progress, int stop_after = -1);
-  /// PEARL's evaluation on `tasks` (deterministic actions unless `deterministic` is false,
-  /// online posterior; RL2: one trial per run, the hidden state carried across its episodes)
-  /// from an Rng seeded by `seed`, so evaluating never disturbs training. With `trajectories`,
-  /// every step is also written there as a CSV row (header first): task, run, trajectory, step,
-  /// the stage rewarded, obs, action, reward.
+  /// PEARL's evaluation on `tasks` (trajectories until num_steps_per_eval, online posterior;
+  /// RL2: one trial of episodes_per_trial episodes per run, the hidden state carried across
+  /// them, as it trains) from an Rng seeded by `seed`, so evaluating never disturbs training.
+  /// Actions: the mean when `deterministic`, else sampled; by default the agent's scoring mode
+  /// (the mean for off-policy agents, PEARL's protocol; sampled for RL2, as ProMP and garage
+  /// score it). With `trajectories`, every step is also written there as a CSV row (header
+  /// first): task, run, trajectory, step, the stage rewarded, obs, action, reward.
   Evaluation evaluate(const std::vector<tasks::Task>& tasks, uint64_t seed,
-                      std::ostream* trajectories = nullptr, bool deterministic = true);
+                      std::ostream* trajectories = nullptr,
+                      std::optional<bool> deterministic = std::nullopt);
 
   const Config& config() const { return config_; }
   const tasks::TaskSet& task_set() const { return task_set_; }
@@ -99,8 +103,10 @@ class Trainer {
   void on_policy_iteration(Row& metrics, Row& timing);
   // Runs the iteration's trials on the batch env; returns the mean episode return.
   double collect_trials();
-  // Stochastic-policy test returns: test_return_stochastic and its _traj{k} columns.
-  void evaluate_stochastic(Row& metrics, uint64_t seed);
+  // RL2's mean-action test returns: test_return_mean_action and its _traj{k} columns.
+  void evaluate_mean_action(Row& metrics, uint64_t seed);
+  // The next train task to collect on: with replacement, or OCEAN's shuffled passes.
+  int draw_task();
   // checkpoint.cpp: the payload of checkpoint.bin.
   void save_checkpoint() const;
   void load_checkpoint(const std::string& path);

@@ -104,19 +104,27 @@ nn::ParamList<float> OceanAgent::loss_params() {
 }
 
 Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
-  const int T = b.tasks, L = b.trajectory_length, rows_per_task = b.rl_rows;
-  if (L <= 0 || rows_per_task % L != 0)
+  const int T = b.tasks, L = b.trajectory_length, K = b.trajectories_per_task, B = b.rl_rows;
+  if (L <= 0 || K <= 0 || b.rl.obs.rows() != Eigen::Index(T) * K * L)
     throw std::invalid_argument("OCEAN trains on whole trajectories: the batch has none");
-  const int K = rows_per_task / L, N = T * K, tr = config_.local.temporal_resolution;
+  const int N = T * K, tr = config_.local.temporal_resolution;
   const int S = L / tr;  // blocks consumed; entries 0..S cover every step and next step
   const std::vector<int>& lengths = b.trajectory_lengths;
   if (!lengths.empty() && int(lengths.size()) != N)
     throw std::invalid_argument("OCEAN: the batch needs one length per trajectory");
+  if (B <= 0 || int(b.rl_index.size()) != T * B)
+    throw std::invalid_argument("OCEAN: the batch needs rl_rows drawn rows per task");
   bool padded = false;  // some trajectory ended early: mask its padding
   for (const int len : lengths) {
     if (len < 1 || len > L)
       throw std::invalid_argument("OCEAN: a trajectory length is out of range");
     padded |= len < L;
+  }
+  // A drawn row must be a valid step of one of its own task's trajectories.
+  for (int n = 0; n < T * B; ++n) {
+    const int r = b.rl_index[size_t(n)], i = r / L;
+    if (r < 0 || i / K != n / B || r % L >= (lengths.empty() ? L : lengths[size_t(i)]))
+      throw std::invalid_argument("OCEAN: a drawn RL row is not a valid step of its task");
   }
   nn::Tape<float>& t = tape_;
   t.clear();
@@ -143,20 +151,26 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
   if (inputs.empty())
     throw std::invalid_argument("OCEAN: trajectories shorter than the temporal resolution");
   // Block j counts only if it lies inside the trajectory; padding never reaches the latents
-  // of real steps (causality), so only the KL and the loss rows need masking.
+  // of real steps (causality), and no drawn row is padding, so only the KL needs masking.
   valid_blocks_.clear();
   if (padded)
     for (const int len : lengths) valid_blocks_.push_back(len / tr);
   const LocalEncoder::Run run = local_.run(t, inputs, rng, valid_blocks_);
-  // Step t of trajectory i uses entry floor(t / tr); its next state entry floor((t + 1) / tr).
-  index_.resize(size_t(N) * size_t(L));
-  for (int i = 0; i < N; ++i)
-    for (int s = 0; s < L; ++s) index_[size_t(i * L + s)] = std::min(s / tr, S) * N + i;
+  // Drawn step s of trajectory i uses entry floor(s / tr); its next state entry
+  // floor((s + 1) / tr). Entries are step-major: entry j of trajectory i is row j N + i.
+  index_.resize(size_t(T) * size_t(B));
+  for (size_t n = 0; n < index_.size(); ++n) {
+    const int r = b.rl_index[n];
+    index_[n] = std::min((r % L) / tr, S) * N + r / L;
+  }
   const Var z_local = t.gather_rows(run.entries, index_);
-  for (int i = 0; i < N; ++i)
-    for (int s = 0; s < L; ++s) index_[size_t(i * L + s)] = std::min((s + 1) / tr, S) * N + i;
+  for (size_t n = 0; n < index_.size(); ++n) {
+    const int r = b.rl_index[n];
+    index_[n] = std::min((r % L + 1) / tr, S) * N + r / L;
+  }
   const Var z_local_next = t.gather_rows(run.entries, index_);
-  // Local KL: per task the mean over its trajectories of sum_j KL(q_j || p_j) (eq. 6).
+  // Local KL: per task the mean over its trajectories of sum_j KL(q_j || p_j) (eq. 6; OCEAN's
+  // code sums over them, the same at K = 1).
   const Var kl_local = t.affine(t.sum(run.kl), 1.f / float(K));
 
   Var z = z_local, z_next = z_local_next, kl = kl_local;
@@ -164,26 +178,18 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
     const GlobalEncoder::Posteriors g =
         global_->posteriors(t, b.context, T, b.context_rows, config_.global_kl);
     const Var kl_global = g.kl;  // sum over tasks
-    const Var z_global = t.repeat_rows(global_->space().sample(t, g.q, rng), rows_per_task);
+    const Var z_global = t.repeat_rows(global_->space().sample(t, g.q, rng), B);
     z = t.concat({z_global, z_local});
     z_next = t.concat({z_global, z_local_next});
     kl = t.add(kl_global, kl_local);
     stats["kl_global"] = t.scalar(kl_global) / T;
   }
   stats["kl_local"] = t.scalar(kl_local) / T;
-  rl_used_ = &rl;
-  if (padded) {  // the critic and the actor train on the real transitions only
-    valid_rows_.clear();
-    for (int i = 0; i < N; ++i)
-      for (int s = 0; s < lengths[size_t(i)]; ++s) valid_rows_.push_back(i * L + s);
-    z = t.gather_rows(z, valid_rows_);
-    z_next = t.gather_rows(z_next, valid_rows_);
-    valid_rl_.gather_rows(rl, valid_rows_);
-    rl_used_ = &valid_rl_;
-  }
+  // The critic and the actor train on the drawn rows: B per task, as PEARL's batch.
+  valid_rl_.gather_rows(rl, b.rl_index);
   // Paper eq. 7: critic loss + kl_lambda (global KL + local KL).
   z_ = z;
-  const Var qf = sac_.critic_loss(t, *rl_used_, z, z_next, rng, stats);
+  const Var qf = sac_.critic_loss(t, valid_rl_, z, z_next, rng, stats);
   stats["kl"] = t.scalar(kl) / T;
   return t.add(qf, t.affine(kl, float(config_.kl_lambda)));
 }
@@ -203,7 +209,7 @@ TrainStats OceanAgent::train(const MetaBatch& batch, Rng& rng) {
   local_.adam().step();
   sac_.step_critics();
   // V (or alpha) and the policy see the critic's z for s, detached.
-  sac_.actor_step(*rl_used_, tape_.value(z_), rng, stats);
+  sac_.actor_step(valid_rl_, tape_.value(z_), rng, stats);
   return stats;
 }
 

@@ -50,8 +50,8 @@ class OceanAgent : public MetaAgent {
   /// + local KL)) on the agent's tape; train() back-propagates it. Public for gradient checks.
   nn::Var record_loss(const MetaBatch& batch, Rng& rng, TrainStats& stats);
   nn::Tape<float>& tape() { return tape_; }
-  /// The critic's z for s recorded by the last record_loss (one row per real transition: T B
-  /// rows unless some trajectory ended early, latent width).
+  /// The critic's z for s recorded by the last record_loss (one row per drawn RL row: T B
+  /// rows, latent width).
   nn::Var tape_z() const { return z_; }
   /// Parameters of the loss of record_loss: global encoder, local encoder, Q networks.
   nn::ParamList<float> loss_params();
@@ -69,14 +69,13 @@ class OceanAgent : public MetaAgent {
   LocalEncoder local_;
   Sac sac_;
   nn::Mat z_global_, obs_z_, feats_;
-  std::vector<float> row_;                      // the last transition's context row
-  std::vector<float> block_;                    // the transitions of the current tr-block
-  int step_ = 0;                                // steps into the current trajectory
-  std::vector<int> index_;                      // gather indices for training
-  std::vector<int> valid_rows_, valid_blocks_;  // trajectories that ended early: their real
-  TransitionBatch valid_rl_;                    // rows, full local blocks, and those rows
-  const TransitionBatch* rl_used_ = nullptr;    // the rows the critic and actor train on
-  nn::Var z_;  // the critic's z for those rows on tape_ (rows, latent)
+  std::vector<float> row_;         // the last transition's context row
+  std::vector<float> block_;       // the transitions of the current tr-block
+  int step_ = 0;                   // steps into the current trajectory
+  std::vector<int> index_;         // gather indices for training
+  std::vector<int> valid_blocks_;  // trajectories that ended early: their full local blocks
+  TransitionBatch valid_rl_;       // the drawn rows the critic and actor train on
+  nn::Var z_;                      // the critic's z for those rows on tape_ (rows, latent)
   nn::Tape<float> tape_;
 };
 

@@ -1,10 +1,13 @@
 // The OCEAN agent: a finite-difference check of its whole loss (paper eq. 7) through the VRNN,
 // a Dirichlet global block and a categorical local block; causality of the local latents in
-// training; trajectories that ended early (padding changes nothing, the real rows still count);
+// training; the drawn RL rows get their steps' latents; trajectories that ended early (padding
+// changes nothing, a task still gives batch_size rows drawn from its real steps);
 // the online local belief's reset and refresh schedule.
 #include "ocean/ocean_agent.h"
 
 #include <gtest/gtest.h>
+
+#include <tuple>
 
 namespace ocean {
 namespace {
@@ -28,12 +31,15 @@ OceanAgentConfig tiny(bool with_global, int tr) {
   return c;
 }
 
+// One trajectory per task whose every step is an RL row (rl_index: the identity).
 MetaBatch trajectory_batch(int tasks, int length, uint64_t seed) {
   MetaBatch b;
   b.tasks = tasks;
   b.context_rows = 4;
   b.rl_rows = length;
   b.trajectory_length = length;
+  b.trajectories_per_task = 1;
+  for (int r = 0; r < tasks * length; ++r) b.rl_index.push_back(r);
   b.context.resize(tasks * 4, 5);
   b.rl.resize(tasks * length, 2, 2);
   Rng rng(seed);
@@ -129,34 +135,63 @@ TEST(OceanAgent, LocalLatentAtStepTIgnoresLaterTransitions) {
   EXPECT_NE(a.row(6), b.row(6));                    // step 6 uses block [4, 6)
 }
 
+// The RL rows are drawn steps of the trajectories: each row's z is the local encoder's entry
+// for that step (and the task's global z), whichever rows are drawn and in whatever order.
+TEST(OceanAgent, DrawnRowsGetTheLatentsOfTheirSteps) {
+  Rng init(12);
+  OceanAgent agent(tiny(true, 2), init);
+  const MetaBatch all = trajectory_batch(2, 8, 13);
+  auto z_of = [&](const MetaBatch& b) {
+    Rng rng(14);
+    TrainStats stats;
+    agent.record_loss(b, rng, stats);
+    return nn::Mat(agent.tape().value(agent.tape_z()));
+  };
+  const nn::Mat every = z_of(all);
+  MetaBatch drawn = all;
+  drawn.rl_rows = 3;
+  drawn.rl_index = {7, 0, 7, 8, 15, 9};  // task 0: steps 7, 0, 7; task 1: steps 0, 7, 1
+  const nn::Mat z = z_of(drawn);
+  ASSERT_EQ(z.rows(), 6);
+  for (int n = 0; n < 6; ++n) EXPECT_EQ(z.row(n), every.row(drawn.rl_index[size_t(n)])) << n;
+  MetaBatch foreign = drawn;
+  foreign.rl_index[0] = 8;  // task 1's step in task 0's rows
+  EXPECT_THROW(z_of(foreign), std::invalid_argument);
+}
+
 TEST(OceanAgent, PaddingAfterAnEarlyEndChangesNothing) {
   for (const int tr : {1, 2}) {
     Rng init(3);
     OceanAgent agent(tiny(true, tr), init);
     MetaBatch batch = trajectory_batch(2, 6, 9);
     batch.trajectory_lengths = {6, 3};  // task 1's trajectory ended after 3 steps
+    batch.rl_index = {0, 1, 2, 3, 4, 5, 6, 7, 8, 8, 6, 7};  // task 1: its valid steps only
     batch.rl.terminal(6 + 2, 0) = 1.f;
     auto loss = [&](const MetaBatch& b) {
       Rng rng(11);
       TrainStats stats;
       const nn::Var l = agent.record_loss(b, rng, stats);
-      return std::pair{agent.tape().scalar(l), agent.tape().value(agent.tape_z()).rows()};
+      return std::tuple{agent.tape().scalar(l), agent.tape().value(agent.tape_z()).rows(),
+                        stats.at("kl_local")};
     };
-    const auto [base, rows] = loss(batch);
-    EXPECT_EQ(rows, 6 + 3) << "tr " << tr;  // the critic trains on the real rows only
+    const auto [base, rows, kl] = loss(batch);
+    EXPECT_EQ(rows, 6 + 6) << "tr " << tr;  // batch_size rows per task, even after a fall
+    MetaBatch padding = batch;
+    padding.rl_index[11] = 9;  // a drawn row in the padding is refused
+    EXPECT_THROW(loss(padding), std::invalid_argument) << "tr " << tr;
     MetaBatch garbage = batch;
     for (int r = 6 + 3; r < 12; ++r) {
       garbage.rl.obs.row(r).setConstant(50.f);
       garbage.rl.reward(r, 0) = -1e3f;
       garbage.rl.task_reward(r, 0) = 7.f;
     }
-    EXPECT_EQ(loss(garbage).first, base) << "tr " << tr;
+    EXPECT_EQ(std::get<0>(loss(garbage)), base) << "tr " << tr;
     MetaBatch full = batch;
-    full.trajectory_lengths = {6, 6};  // counting the padding would change the loss
-    EXPECT_NE(loss(full).first, base) << "tr " << tr;
+    full.trajectory_lengths = {6, 6};  // counting the padding's blocks would change the KL
+    EXPECT_NE(std::get<2>(loss(full)), kl) << "tr " << tr;
     MetaBatch no_end = batch;
     no_end.rl.terminal(6 + 2, 0) = 0.f;  // the last real step's terminal flag is used
-    EXPECT_NE(loss(no_end).first, base) << "tr " << tr;
+    EXPECT_NE(std::get<0>(loss(no_end)), base) << "tr " << tr;
   }
 }
 

@@ -118,6 +118,13 @@ LstmCell<T>::LstmCell(int in, int hidden, Rng& rng, const std::string& name) {
 }
 
 template <class T>
+void LstmCell<T>::set_forget_bias(T b) {
+  const Eigen::Index H = hidden();
+  bx_.value.middleCols(H, H).setConstant(b);
+  bh_.value.middleCols(H, H).setZero();
+}
+
+template <class T>
 void LstmCell<T>::forward(Tape<T>& tape, Var x, Var h, Var c, Var& h_out, Var& c_out) {
   const Eigen::Index H = hidden();
   const Var gates = tape.add(tape.linear(x, tape.param(wx_), tape.param(bx_)),

@@ -94,9 +94,12 @@ class LstmCell {
   void forward(Tape<T>& tape, Var x, Var h, Var c, Var& h_out, Var& c_out);
   void params(ParamList<T>& list) { list.insert(list.end(), {&wx_, &bx_, &wh_, &bh_}); }
   int hidden() const { return static_cast<int>(wh_.value.rows()); }
+  /// Sets the forget gate's total bias to b (bias_ih b, bias_hh 0), as TensorFlow's LSTMCell
+  /// starts (forget_bias 1.0); PyTorch's starts at U(+-1/sqrt(H)).
+  void set_forget_bias(T b);
 
  private:
-  Param<T> wx_, bx_, wh_, bh_;  // (in, 4H), (1, 4H), (H, 4H), (1, 4H)
+  Param<T> wx_, bx_, wh_, bh_;  // (in, 4H), (1, 4H), (H, 4H), (1, 4H); gates i, f, g, o
 };
 
 /// Fills m with U(lo, hi) draws from rng, row by row.

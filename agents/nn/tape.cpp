@@ -81,6 +81,9 @@ const typename Tape<T>::M& Tape<T>::value(Var v) const {
 
 template <class T>
 Var Tape<T>::param(Param<T>& p, bool requires_grad) {
+  for (const auto& [q, id] : params_)
+    if (q == &p && nodes_[id].requires_grad == requires_grad) return Var{id};
+  params_.emplace_back(&p, size_);
   Node& n = push(Op::kParam);
   n.param = &p;
   n.requires_grad = requires_grad;
@@ -125,8 +128,12 @@ Var Tape<T>::linear(Var x, Var w, Var b) {
   Node& n = push(Op::kLinear, x.id, w.id);
   n.c = b.id;
   n.requires_grad = n.requires_grad || nodes_[b.id].requires_grad;
-  gemm(n.val, value(x), false, value(w), false, false);
-  n.val.rowwise() += value(b).row(0);
+  // The bias first, then the product added onto it: Eigen's assigning product would zero the
+  // output before adding into it, and the bias would take another pass.
+  // (push() may move the nodes: the operands are looked up again.)
+  n.val.resize(value(x).rows(), value(w).cols());
+  n.val.rowwise() = value(b).row(0);
+  gemm(n.val, value(x), false, value(w), false, true);
   return Var{size_ - 1};
 }
 

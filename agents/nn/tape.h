@@ -14,6 +14,7 @@
 #include <initializer_list>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agents/nn/parallel.h"
@@ -50,7 +51,10 @@ class Tape {
   using M = Matrix<T>;
 
   /// Forgets the recorded operations, keeping all buffers for reuse.
-  void clear() { size_ = 0; }
+  void clear() {
+    size_ = 0;
+    params_.clear();
+  }
   /// Number of nodes recorded since the last clear().
   int size() const { return size_; }
 
@@ -58,7 +62,8 @@ class Tape {
   /// A parameter: its value is referenced (must outlive the recording); backward() adds the
   /// gradient into p.grad (set to the gradient if p.grad is empty). With `requires_grad` false
   /// the parameter is a constant here (a target network, or a critic seen by the policy loss):
-  /// no gradient is computed for it.
+  /// no gradient is computed for it. Every use of p on one tape (with the same requires_grad)
+  /// is one node, so its uses' gradients accumulate into one buffer.
   Var param(Param<T>& p, bool requires_grad = true);
   /// A copy of `x`; gradient kept on the tape (see grad()) when `requires_grad`.
   Var input(const M& x, bool requires_grad = false);
@@ -205,6 +210,7 @@ class Tape {
 
   std::vector<Node> nodes_;
   int size_ = 0;
+  std::vector<std::pair<const Param<T>*, int>> params_;  // param nodes recorded, by parameter
 };
 
 extern template class Tape<float>;

@@ -1,6 +1,8 @@
 """Replays `ocean eval RUN_DIR` from Python with the run's trained agent: PEARL's protocol on the
-run's test tasks (deterministic actions, the posterior re-inferred from the agent's own online
-context after each trajectory), with the same seeds, so the returns equal `ocean eval`'s.
+run's test tasks (deterministic actions, trajectories until num_steps_per_eval, the posterior
+re-inferred from the agent's own online context after each trajectory; RL2: one trial of
+episodes_per_trial episodes with sampled actions, as it trains), with the same seeds, so the
+returns equal `ocean eval`'s.
 
     PYTHONPATH=build/python python3 python/examples/replay_eval.py runs/quickstart
 """
@@ -19,19 +21,20 @@ def replay_eval(agent, on_step=None):
     if c["max_path_length"] > 0:
         max_path = min(c["max_path_length"], max_path)
     agent.seed(agent.eval_seed)
+    trial = c["agent"] == "rl2"  # the trial RL2 trains on, scored with sampled actions
     returns = []
     for k, task in enumerate(agent.task_sets["test"]):
         for run in range(c["num_evals"]):
             options = {"task": task}  # each run starts the task's schedule afresh
             agent.reset_belief()
             rets, n = [], 0
-            while n < c["num_steps_per_eval"]:
+            while (len(rets) < c["episodes_per_trial"]) if trial else (n < c["num_steps_per_eval"]):
                 obs, _ = env.reset(seed=agent.next_env_seed(), options=options)
                 options = None
                 agent.start_trajectory()
                 ret, steps = 0.0, 0
                 for t in range(max_path):
-                    action = agent.act(obs, deterministic=True)
+                    action = agent.act(obs, deterministic=not trial)
                     next_obs, reward, terminated, truncated, info = env.step(action)
                     if on_step:
                         on_step(k, run, len(rets), t, info["stage"], obs, action, reward)
