@@ -290,6 +290,10 @@ void Rl2Agent::prepare(const TrialBatch& b) {
         discounted_gae(r, v, c, config_.gamma, config_.gae_lambda, a, ret);
       });
     rows_of(config_.fit_per_task);
+    const double features = 2.0 * double(in_) + 4;  // LinearFeatureBaseline's
+    rows_per_feature_ = 1e300;
+    for (const std::vector<int>& g : groups)
+      rows_per_feature_ = std::min(rows_per_feature_, double(g.size()) / features);
     for (const std::vector<int>& g : groups) {
       LinearFeatureBaseline baseline;
       baseline.fit(xin_, t_feature_, ret_, g);
@@ -379,6 +383,9 @@ TrainStats Rl2Agent::train_trials(const TrialBatch& batch, Rng& rng) {
   }
   for (auto& [k, v] : stats) v /= std::max(1, steps);
   stats["action_std"] = std::exp(double(net_.log_std.value.mean()));
+  // Below ~1 the in-sample fit interpolates the returns and the advantages are mostly noise.
+  if (config_.baseline == Rl2Baseline::kLinear)
+    stats["baseline_rows_per_feature"] = rows_per_feature_;
   return stats;
 }
 

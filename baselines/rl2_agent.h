@@ -154,6 +154,7 @@ class Rl2Agent : public OnPolicyAgent {
   nn::Mat xin_;                                      // (N * L, in) policy inputs
   std::vector<float> old_logp_, value_, adv_, ret_;  // (N * L)
   std::vector<int> t_feature_;                       // (N * L) the baseline's step index
+  double rows_per_feature_ = 0;                      // the smallest baseline fit's rows per feature
   PpoInputs<float> mb_;
 };
 

@@ -44,12 +44,22 @@ const json kCheetahOcean = {
     {"temporal_resolution", 100}, {"tr_input", "block"}, {"unit_kl", false}};
 const json kHumanoidVrnn = {{"temporal_resolution", 50}, {"tr_input", "every"}, {"unit_kl", true}};
 // RL2 as ProMP's full_code ran it, on the paper's 500-step episodes.
-const json kRl2 = {{"agent", "rl2"},           {"rl2_cell", "lstm"},   {"rl2_hidden", 64},
-                   {"episodes_per_trial", 2},  {"rl2_trials", 100},    {"rl2_epochs", 5},
-                   {"rl2_minibatch", 0},       {"rl2_bptt", 32},       {"rl2_credit", "episode"},
-                   {"rl2_baseline", "linear"}, {"rl2_baseline_fit", "task"},
-                   {"gae_lambda", 1.0},        {"lr", 1e-3},           {"num_iterations", 501},
-                   {"max_path_length", 500},   {"num_steps_per_eval", 1000}};
+const json kRl2 = {{"agent", "rl2"},
+                   {"rl2_cell", "lstm"},
+                   {"rl2_hidden", 64},
+                   {"episodes_per_trial", 2},
+                   {"rl2_trials", 100},
+                   {"rl2_epochs", 5},
+                   {"rl2_minibatch", 0},
+                   {"rl2_bptt", 32},
+                   {"rl2_credit", "episode"},
+                   {"rl2_baseline", "linear"},
+                   {"rl2_baseline_fit", "task"},
+                   {"gae_lambda", 1.0},
+                   {"lr", 1e-3},
+                   {"num_iterations", 501},
+                   {"max_path_length", 500},
+                   {"num_steps_per_eval", 1000}};
 const json kCheetahTasks = {{"train_tasks", 50}, {"test_tasks", 10}};
 const json kHumanoidTasks = {{"train_tasks", 15}, {"test_tasks", 5}};
 
@@ -69,8 +79,8 @@ std::map<std::string, std::vector<json>> table() {
                                                              kCheetahOcean, task};
     t[std::string("cheetah-multi-vel-") + tag + "-pearl"] = {kMujoco, kCheetah, kPearl, task};
     if (std::string(tag) == "m1-3")  // the main figure's RL2
-      t["cheetah-multi-vel-m1-3-rl2"] = {kRl2, {{"task", task["task"]},
-                                                {"task_params", task["task_params"]}}};
+      t["cheetah-multi-vel-m1-3-rl2"] = {
+          kRl2, {{"task", task["task"]}, {"task_params", task["task_params"]}}};
   }
   const json complex = {{"task", "cheetah-multi-direc-complex"},
                         {"task_params", with(kCheetahTasks, {{"orders", "ocean"}})},
@@ -103,9 +113,12 @@ std::map<std::string, std::vector<json>> table() {
       direc_h,
       {{"agent", "ocean-no-global"}, {"local_latent", kCategorical}}};
   t["humanoid-multi-direc-pearl"] = {kMujoco, kHumanoid, kPearl, direc_h};
-  t["humanoid-multi-direc-rl2"] = {kRl2, direc_h};
-  t["cheetah-multi-direc-rl2"] = {kRl2, {{"task", "cheetah-multi-direc"},
-                                         {"task_params", direc["task_params"]}}};
+  // The humanoid's RL2 fits its baseline over the batch: per task it would have ~0.2 rows per
+  // feature (the presets' comment).
+  const json batch_fit = {{"rl2_baseline_fit", "batch"}};
+  t["humanoid-multi-direc-rl2"] = {kRl2, direc_h, batch_fit};
+  t["cheetah-multi-direc-rl2"] = {
+      kRl2, {{"task", "cheetah-multi-direc"}, {"task_params", direc["task_params"]}}};
   t["humanoid-multi-direc-stochastic-pearl"] = {
       kMujoco,
       kHumanoid,
@@ -119,7 +132,7 @@ std::map<std::string, std::vector<json>> table() {
     t[std::string("humanoid-multi-goal-") + tag + "-ocean"] = {kMujoco, kHumanoid, kOcean,
                                                                kHumanoidVrnn, goal};
     t[std::string("humanoid-multi-goal-") + tag + "-pearl"] = {kMujoco, kHumanoid, kPearl, goal};
-    t[std::string("humanoid-multi-goal-") + tag + "-rl2"] = {kRl2, goal};
+    t[std::string("humanoid-multi-goal-") + tag + "-rl2"] = {kRl2, goal, batch_fit};
   }
   // The point-robot table: 6 numbers of global latent, no local one.
   const json point = {{"task", "point-robot-dirichlet"},
