@@ -50,18 +50,20 @@ nn::ParamList<float> LocalEncoder::params() {
   return p;
 }
 
-LocalEncoder::Step LocalEncoder::cell(nn::Tape<float>& t, Var input, Var h, Var c, Rng& rng) {
+Var LocalEncoder::features(nn::Tape<float>& t, Var input) {
+  return (config_.kind == LocalEncoderKind::kVrnn ? phi_x_ : lstm_in_).forward(t, input);
+}
+
+LocalEncoder::Step LocalEncoder::cell(nn::Tape<float>& t, Var x, Var h, Var c, Rng& rng) {
   const LatentSpace& space = config_.latent;
   Step s;
-  if (config_.kind == LocalEncoderKind::kVrnn) {
-    const Var x = phi_x_.forward(t, input);  // (N, H)
+  if (config_.kind == LocalEncoderKind::kVrnn) {  // x = phi_x(c_j): (N, H)
     const Posterior q = space.per_step(t, posterior_.forward(t, t.concat({x, h})));
     const Posterior p = space.per_step(t, prior_.forward(t, h));  // learned prior on h_j
     s.kl = space.kl(t, q, p);                                     // (N, 1), paper eq. 6
     s.z = space.sample(t, q, rng);                                // (N, width)
     s.h = gru_.forward(t, t.concat({x, phi_z_.forward(t, s.z)}), h);
   } else {
-    const Var x = lstm_in_.forward(t, input);
     lstm_.forward(t, x, h, c, s.h, s.c);
     const Posterior q = space.per_step(t, lstm_out_.forward(t, s.h));
     s.kl = space.kl_to_prior(t, q);  // the ablation: KL to the fixed prior
@@ -70,28 +72,30 @@ LocalEncoder::Step LocalEncoder::cell(nn::Tape<float>& t, Var input, Var h, Var 
   return s;
 }
 
-LocalEncoder::Run LocalEncoder::run(nn::Tape<float>& t, std::span<const Var> inputs, Rng& rng,
+LocalEncoder::Run LocalEncoder::run(nn::Tape<float>& t, Var inputs, int steps, Rng& rng,
                                     std::span<const int> valid_steps) {
-  if (inputs.empty()) throw std::invalid_argument("local encoder: no inputs");
-  const Eigen::Index N = t.value(inputs[0]).rows();
+  if (steps < 1 || t.value(inputs).rows() % steps != 0)
+    throw std::invalid_argument("local encoder: no inputs, or not S N rows");
+  if (t.value(inputs).cols() != input_dim())
+    throw std::invalid_argument("local encoder: input has the wrong width");
+  const Eigen::Index N = t.value(inputs).rows() / steps;
   const int H = config_.hidden;
   std::vector<Var> entries;
-  entries.reserve(inputs.size() + 1);
+  entries.reserve(size_t(steps) + 1);
   const LatentSpace& space = config_.latent;
   entries.push_back(space.sample(t, space.prior(t, N), rng));  // entry 0: the fixed prior
   if (!valid_steps.empty() && Eigen::Index(valid_steps.size()) != N)
     throw std::invalid_argument("local encoder: one valid step count per sequence");
   Var h = t.fill(N, H, 0.f), c = t.fill(N, H, 0.f), kl;
-  for (size_t j = 0; j < inputs.size(); ++j) {
-    const Var input = inputs[j];
-    if (t.value(input).cols() != input_dim())
-      throw std::invalid_argument("local encoder: input has the wrong width");
-    const Step s = cell(t, input, h, c, rng);
+  const Var x = features(t, inputs);  // (S N, H): every step's input features at once
+  for (int j = 0; j < steps; ++j) {
+    const Step s = cell(t, t.slice_rows(x, j * N, N), h, c, rng);
     entries.push_back(s.z);
     Var step_kl = s.kl;
     if (!valid_steps.empty()) {  // padding after an early end adds no KL
       mask_.resize(N, 1);
-      for (Eigen::Index i = 0; i < N; ++i) mask_(i, 0) = int(j) < valid_steps[size_t(i)] ? 1.f : 0.f;
+      for (Eigen::Index i = 0; i < N; ++i)
+        mask_(i, 0) = int(j) < valid_steps[size_t(i)] ? 1.f : 0.f;
       step_kl = t.mul(step_kl, t.input(mask_));
     }
     kl = kl.id < 0 ? step_kl : t.add(kl, step_kl);
@@ -110,7 +114,8 @@ void LocalEncoder::reset(Rng& rng) {
 void LocalEncoder::step(const float* input, Rng& rng) {
   in_ = Eigen::Map<const nn::Mat>(input, 1, input_dim());
   tape_.clear();
-  const Step s = cell(tape_, tape_.input(in_), tape_.input(h_), tape_.input(c_), rng);
+  const Step s =
+      cell(tape_, features(tape_, tape_.input(in_)), tape_.input(h_), tape_.input(c_), rng);
   z_ = tape_.value(s.z);
   h_ = tape_.value(s.h);
   if (config_.kind == LocalEncoderKind::kLstm) c_ = tape_.value(s.c);

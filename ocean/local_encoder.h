@@ -49,14 +49,16 @@ class LocalEncoder {
   int latent_width() const { return config_.latent.sample_width(); }
   const LocalEncoderConfig& config() const { return config_; }
 
-  /// Training: runs over inputs[j] (N, input_dim), j = 0..S-1, for N sequences from h_0 = 0.
-  /// entries: (S + 1) N rows, entry-major (row e N + i is entry e of sequence i); kl: (N, 1),
-  /// each sequence's KL summed over its S steps, or over its first valid_steps[i] steps when
-  /// valid_steps is given (sequences that ended early: the later inputs are padding).
+  /// Training: runs over the inputs c_j of N sequences from h_0 = 0, j = 0..S-1, given as one
+  /// (S N, input_dim) matrix, step-major (row j N + i is c_j of sequence i): the input feature
+  /// map (phi_x, or the ablation's MLP) runs on all of them in one product. entries: (S + 1) N
+  /// rows, entry-major (row e N + i is entry e of sequence i); kl: (N, 1), each sequence's KL
+  /// summed over its S steps, or over its first valid_steps[i] steps when valid_steps is given
+  /// (sequences that ended early: the later inputs are padding).
   struct Run {
     nn::Var entries, kl;
   };
-  Run run(nn::Tape<float>& tape, std::span<const nn::Var> inputs, Rng& rng,
+  Run run(nn::Tape<float>& tape, nn::Var inputs, int steps, Rng& rng,
           std::span<const int> valid_steps = {});
 
   /// Rollouts: a new episode (h = 0, z = a draw from the fixed prior).
@@ -72,12 +74,13 @@ class LocalEncoder {
   void load(BinaryReader& in);
 
  private:
-  // One recurrence step on the tape: from (x, h[, c]) to the posterior, the KL term, the sample
-  // and the next state.
+  // One recurrence step on the tape: from (x, h[, c]), x the input's features (features()), to
+  // the posterior, the KL term, the sample and the next state.
   struct Step {
     nn::Var z, kl, h, c;
   };
-  Step cell(nn::Tape<float>& tape, nn::Var input, nn::Var h, nn::Var c, Rng& rng);
+  nn::Var features(nn::Tape<float>& tape, nn::Var input);
+  Step cell(nn::Tape<float>& tape, nn::Var x, nn::Var h, nn::Var c, Rng& rng);
 
   LocalEncoderConfig config_;
   nn::Mlp<float> phi_x_, phi_z_, posterior_, prior_;  // VRNN

@@ -30,7 +30,7 @@ nn::Mat entries(LocalEncoder& enc, const std::vector<nn::Mat>& xs, nn::Mat* kl =
   std::vector<nn::Var> in;
   for (const nn::Mat& x : xs) in.push_back(t.input(x));
   Rng rng(7);  // the same noise for every call
-  const LocalEncoder::Run r = enc.run(t, in, rng);
+  const LocalEncoder::Run r = enc.run(t, t.concat_rows(in), int(xs.size()), rng);
   if (kl) *kl = t.value(r.kl);
   return t.value(r.entries);
 }

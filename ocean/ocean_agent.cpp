@@ -1,5 +1,6 @@
 #include "ocean/ocean_agent.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -136,26 +137,23 @@ Var OceanAgent::record_loss(const MetaBatch& b, Rng& rng, TrainStats& stats) {
     write_context_row(&rl.obs(r, 0), &rl.act(r, 0), rl.task_reward(r, 0), &rl.next_obs(r, 0),
                       config_.obs_dim, config_.act_dim, config_.use_next_obs_in_context,
                       &feats_(r, 0));
-  const Var feats = t.input(feats_);  // (N L, transition_dim), trajectory-major
-  std::vector<Var> inputs;
-  for (int j = 0; j < S; ++j) {
-    std::vector<Var> parts;
-    const int first = config_.local.input == TrInput::kEvery ? tr - 1 : 0;
-    for (int m = first; m < tr; ++m) {
-      index_.resize(size_t(N));
-      for (int i = 0; i < N; ++i) index_[size_t(i)] = i * L + j * tr + m;
-      parts.push_back(t.gather_rows(feats, index_));
-    }
-    inputs.push_back(parts.size() == 1 ? parts[0] : t.concat(parts));
-  }
-  if (inputs.empty())
+  // feats_: (N L, transition_dim), trajectory-major. Input c_j of trajectory i is its block of
+  // tr transitions side by side (kBlock: rows i L + j tr .. + tr - 1, contiguous in the
+  // row-major matrix) or the block's last transition (kEvery): row j N + i of blocks_.
+  if (S < 1)
     throw std::invalid_argument("OCEAN: trajectories shorter than the temporal resolution");
+  const bool block = config_.local.input == TrInput::kBlock;
+  const int width = local_.input_dim();
+  blocks_.resize(S * N, width);
+  for (int j = 0; j < S; ++j)
+    for (int i = 0; i < N; ++i)
+      std::copy_n(&feats_(i * L + j * tr + (block ? 0 : tr - 1), 0), width, &blocks_(j * N + i, 0));
   // Block j counts only if it lies inside the trajectory; padding never reaches the latents
   // of real steps (causality), and no drawn row is padding, so only the KL needs masking.
   valid_blocks_.clear();
   if (padded)
     for (const int len : lengths) valid_blocks_.push_back(len / tr);
-  const LocalEncoder::Run run = local_.run(t, inputs, rng, valid_blocks_);
+  const LocalEncoder::Run run = local_.run(t, t.input(blocks_), S, rng, valid_blocks_);
   // Drawn step s of trajectory i uses entry floor(s / tr); its next state entry
   // floor((s + 1) / tr). Entries are step-major: entry j of trajectory i is row j N + i.
   index_.resize(size_t(T) * size_t(B));

@@ -68,11 +68,11 @@ class OceanAgent : public MetaAgent {
   std::optional<GlobalEncoder> global_;
   LocalEncoder local_;
   Sac sac_;
-  nn::Mat z_global_, obs_z_, feats_;
-  std::vector<float> row_;         // the last transition's context row
-  std::vector<float> block_;       // the transitions of the current tr-block
-  int step_ = 0;                   // steps into the current trajectory
-  std::vector<int> index_;         // gather indices for training
+  nn::Mat z_global_, obs_z_, feats_, blocks_;  // blocks_: the local encoder's inputs
+  std::vector<float> row_;                     // the last transition's context row
+  std::vector<float> block_;                   // the transitions of the current tr-block
+  int step_ = 0;                               // steps into the current trajectory
+  std::vector<int> index_;                     // gather indices for training
   std::vector<int> valid_blocks_;  // trajectories that ended early: their full local blocks
   TransitionBatch valid_rl_;       // the drawn rows the critic and actor train on
   nn::Var z_;                      // the critic's z for those rows on tape_ (rows, latent)
