@@ -16,7 +16,26 @@ namespace ocean::bench {
 namespace {
 
 constexpr char kMagic[9] = {'O', 'C', 'E', 'A', 'N', 'C', 'K', 'P', 'T'};
-constexpr size_t kHeader = sizeof kMagic + 4 + 8 + 8;  // magic, version, length, checksum
+constexpr size_t kHeader = sizeof kMagic + 4 + 8 + 4;  // magic, version, length, CRC-32C
+
+// CRC-32C tables for slicing by 8: t[0] the byte-at-a-time table of the reflected polynomial
+// 0x82F63B78, t[k][i] the CRC of byte i followed by k zero bytes.
+struct Crc32cTables {
+  uint32_t t[8][256];
+};
+constexpr Crc32cTables make_crc32c_tables() {
+  Crc32cTables x{};
+  for (uint32_t i = 0; i < 256; ++i) {
+    uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0x82F63B78u & (0u - (c & 1u)));
+    x.t[0][i] = c;
+  }
+  for (int k = 1; k < 8; ++k)
+    for (uint32_t i = 0; i < 256; ++i)
+      x.t[k][i] = (x.t[k - 1][i] >> 8) ^ x.t[0][x.t[k - 1][i] & 0xffu];
+  return x;
+}
+constexpr Crc32cTables kCrc32c = make_crc32c_tables();
 
 template <class T>
 void put(std::string& out, T v) {
@@ -63,20 +82,25 @@ void get_rng(BinaryReader& r, Rng& rng) {
 
 }  // namespace
 
-uint64_t checksum(std::string_view bytes) {
-  constexpr uint64_t kPrime = 0x100000001b3ULL;
-  uint64_t h = 0xcbf29ce484222325ULL;
-  size_t i = 0;
-  for (; i + 8 <= bytes.size(); i += 8) h = (h ^ get<uint64_t>(bytes.data() + i)) * kPrime;
-  for (; i < bytes.size(); ++i) h = (h ^ uint8_t(bytes[i])) * kPrime;
-  return h;
+uint32_t crc32c(std::string_view bytes) {
+  const auto& t = kCrc32c.t;
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  size_t n = bytes.size();
+  uint32_t c = ~0u;
+  for (; n >= 8; p += 8, n -= 8) {  // eight bytes at a time (little-endian word)
+    const uint64_t w = get<uint64_t>(reinterpret_cast<const char*>(p)) ^ c;
+    c = t[7][w & 0xff] ^ t[6][(w >> 8) & 0xff] ^ t[5][(w >> 16) & 0xff] ^ t[4][(w >> 24) & 0xff] ^
+        t[3][(w >> 32) & 0xff] ^ t[2][(w >> 40) & 0xff] ^ t[1][(w >> 48) & 0xff] ^ t[0][w >> 56];
+  }
+  for (; n > 0; ++p, --n) c = (c >> 8) ^ t[0][(c ^ *p) & 0xffu];
+  return ~c;
 }
 
 std::string frame_checkpoint(std::string_view payload) {
   std::string out(kMagic, sizeof kMagic);
   put<uint32_t>(out, kCheckpointVersion);
   put<uint64_t>(out, payload.size());
-  put<uint64_t>(out, checksum(payload));
+  put<uint32_t>(out, crc32c(payload));
   out.append(payload);
   return out;
 }
@@ -92,15 +116,15 @@ std::string_view unframe_checkpoint(std::string_view bytes, const std::string& s
     fail("checkpoint format version " + std::to_string(version) + ", this program reads version " +
          std::to_string(kCheckpointVersion));
   const auto length = get<uint64_t>(bytes.data() + sizeof kMagic + 4);
-  const auto stored = get<uint64_t>(bytes.data() + sizeof kMagic + 12);
+  const auto stored = get<uint32_t>(bytes.data() + sizeof kMagic + 12);
   const std::string_view payload = bytes.substr(kHeader);
   if (payload.size() != length)
     fail("truncated checkpoint: " + std::to_string(payload.size()) + " of " +
          std::to_string(length) + " payload bytes" +
          (payload.size() > length ? " (too many)" : ""));
-  const uint64_t computed = checksum(payload);
+  const uint32_t computed = crc32c(payload);
   if (computed != stored)
-    fail("checkpoint is corrupt: checksum " + hex(computed) + " where the file records " +
+    fail("checkpoint is corrupt: CRC-32C " + hex(computed) + " where the file records " +
          hex(stored));
   return payload;
 }

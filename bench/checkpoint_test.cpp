@@ -82,6 +82,132 @@ TEST(Checkpoint, FrameCatchesEveryBitFlipAndTruncation) {
   EXPECT_THROW(unframe_checkpoint(framed + "x", "x"), std::runtime_error);
 }
 
+TEST(Checkpoint, Crc32cMatchesItsCheckValue) {
+  EXPECT_EQ(crc32c("123456789"), 0xE3069283u);  // the standard check value of CRC-32C
+  EXPECT_EQ(crc32c(""), 0u);
+  std::string bytes;  // the sliced loop and the byte loop agree at every length and alignment
+  for (int i = 0; i < 100; ++i) bytes += char(i * 37 + 11);
+  auto bytewise = [](std::string_view b) {
+    uint32_t c = ~0u;
+    for (unsigned char x : b) {
+      c ^= x;
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0x82F63B78u & (0u - (c & 1u)));
+    }
+    return ~c;
+  };
+  for (size_t from = 0; from < 9; ++from)
+    for (size_t n = 0; from + n <= bytes.size(); ++n)
+      ASSERT_EQ(crc32c(std::string_view(bytes).substr(from, n)),
+                bytewise(std::string_view(bytes).substr(from, n)));
+}
+
+// The corruption patterns of one file, each a function that changes a copy of it: 1 to 64 bit
+// flips at random offsets and at structured ones (pairs at power-of-two distances, the top bit
+// of k payload words: FNV-1a over 8-byte words, version 2's checksum, missed two of those), byte
+// runs set to 0x00, 0xff or random bytes, and swapped blocks.
+std::vector<std::string> corruptions(const std::string& file, size_t header, Rng& rng) {
+  std::vector<std::string> out;
+  const size_t bits = file.size() * 8, words = (file.size() - header) / 8;
+  auto flip = [](std::string& b, size_t bit) { b[bit / 8] = char(b[bit / 8] ^ (1 << (bit % 8))); };
+  auto add = [&](std::string b) {
+    if (b != file) out.push_back(std::move(b));  // a swap of equal blocks changes nothing
+  };
+  for (int k = 1; k <= 64; ++k)  // k flips at random bits
+    for (int trial = 0; trial < 6; ++trial) {
+      std::string b = file;
+      for (int i = 0; i < k; ++i) flip(b, rng.below(bits));
+      add(b);
+    }
+  for (size_t d = 1; d < bits / 2; d *= 2)  // two or three flips at power-of-two distances
+    for (int trial = 0; trial < 4; ++trial) {
+      std::string b = file;
+      const size_t at = rng.below(bits - 2 * d);
+      flip(b, at);
+      flip(b, at + d);
+      if (trial % 2) flip(b, at + 2 * d);
+      add(b);
+    }
+  auto top_bit = [&](std::string& b, size_t word) { flip(b, (header + 8 * word) * 8 + 63); };
+  for (int k = 1; k <= 64; ++k) {  // the top bit of k payload words
+    std::string random = file, consecutive = file, strided = file;
+    const size_t start = rng.below(words - size_t(k)), stride = 1 + rng.below(words / size_t(k));
+    for (int i = 0; i < k; ++i) {
+      top_bit(random, rng.below(words));
+      top_bit(consecutive, start + size_t(i));
+      top_bit(strided, (size_t(i) * stride) % words);
+    }
+    add(random);
+    add(consecutive);
+    add(strided);
+  }
+  for (size_t i = 0; i + 1 < std::min<size_t>(words, 64); ++i) {  // word 0 with each next one
+    std::string b = file;
+    top_bit(b, 0);
+    top_bit(b, i + 1);
+    add(b);
+  }
+  for (size_t length : {1, 2, 3, 4, 7, 8, 9, 16, 31, 32, 33, 64, 100, 256, 1000, 4096})
+    for (int fill = 0; fill < 3; ++fill)  // a run of bytes set to 0x00, 0xff or random bytes
+      for (int trial = 0; trial < 4; ++trial) {
+        if (length >= file.size()) continue;
+        std::string b = file;
+        const size_t at = rng.below(file.size() - length);
+        for (size_t i = 0; i < length; ++i)
+          b[at + i] = fill == 0 ? '\0' : fill == 1 ? char(0xff) : char(rng.below(256));
+        add(b);
+      }
+  for (size_t length : {1, 4, 8, 16, 64, 256, 1024})  // two blocks swapped
+    for (int trial = 0; trial < 8; ++trial) {
+      if (2 * length >= file.size()) continue;
+      std::string b = file;
+      const size_t x = rng.below(file.size() - 2 * length);
+      const size_t y = x + length + rng.below(file.size() - 2 * length - x);
+      for (size_t i = 0; i < length; ++i) std::swap(b[x + i], b[y + i]);
+      add(b);
+    }
+  return out;
+}
+
+// A real checkpoint of each agent kind (one iteration of a tiny point-robot run), each with
+// every pattern of corruptions(): all refused by the frame.
+TEST(Checkpoint, EveryAgentsCheckpointRefusesThousandsOfCorruptions) {
+  size_t patterns = 0, files = 0;
+  Rng rng(2025);
+  for (const char* agent : {"pearl", "stochastic-pearl", "ocean", "ocean-rnn", "ocean-no-global",
+                            "rl2", "sac", "sac-oracle", "zero-action"}) {
+    Config c = tiny(std::string("corrupt_") + agent, 1);
+    c.agent = agent;
+    c.local_hidden = 8;
+    c.rl2_hidden = 8;
+    c.rl2_trials = 2;
+    c.rl2_epochs = 1;
+    c.rl2_minibatch = 0;
+    std::ostringstream log;
+    Trainer(c).run(log);
+    const std::string file = read_file(c.run_dir + "/checkpoint.bin");
+    ASSERT_EQ(unframe_checkpoint(file, agent).size() + 25, file.size()) << agent;
+    for (const std::string& bad : corruptions(file, 25, rng)) {
+      ++patterns;
+      try {
+        unframe_checkpoint(bad, agent);
+        ADD_FAILURE() << agent << ": corruption " << patterns << " was not refused";
+      } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_TRUE(what.find("corrupt") != std::string::npos ||
+                    what.find("truncated") != std::string::npos ||
+                    what.find("version") != std::string::npos ||
+                    what.find("not an ocean checkpoint") != std::string::npos)
+            << what;
+      }
+    }
+    ++files;
+    fs::remove_all(c.run_dir);
+  }
+  std::printf("%zu corruption patterns on %zu checkpoints (one per agent kind): all refused\n",
+              patterns, files);
+  EXPECT_GT(patterns, 9u * 500);
+}
+
 // A run of two iterations, made once; each test corrupts a copy of it.
 class RunFolder : public ::testing::Test {
  protected:
@@ -170,6 +296,9 @@ TEST_F(RunFolder, WrongVersion) {
   bytes[9] = char(kCheckpointVersion + 1);
   write(ckpt(), bytes);
   expect_error("checkpoint.bin", "version " + std::to_string(kCheckpointVersion + 1));
+  bytes[9] = 2;  // a checkpoint of version 2 (FNV-1a checksum) is refused by its version
+  write(ckpt(), bytes);
+  expect_error("checkpoint.bin", "checkpoint format version 2, this program reads version 3");
 }
 
 TEST_F(RunFolder, CheckpointFromAnotherConfig) {

@@ -57,7 +57,7 @@ for t in point-robot cheetah-multi-vel humanoid-multi-direc; do
 done
 seed fuzz_tasks "$run/tasks.json"
 { printf '\x00'; cat "$run/checkpoint.bin"; } >"$work/raw.bin"
-{ printf '\x01'; tail -c +30 "$run/checkpoint.bin"; } >"$work/payload.bin"
+{ printf '\x01'; tail -c +26 "$run/checkpoint.bin"; } >"$work/payload.bin"
 seed fuzz_checkpoint "$work/raw.bin"
 seed fuzz_checkpoint "$work/payload.bin"
 # Sweep specs: each of the repository's, naming preset.json, which holds one of its runs'
