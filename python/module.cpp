@@ -171,10 +171,18 @@ class PyEnv {
 // step; obs holds its new first observation and final_obs the last one of the ended episode.
 class PyBatchEnv {
  public:
+  static constexpr int kMaxEnvs = 65536;  // python/ocean_bench/__init__.py's _MAX_ENVS
+  static constexpr int kMaxThreads = 64;
   PyBatchEnv(const std::string& name, int n, int threads, const std::string& params)
       : family_(family_from(name, params)) {
     if (n < 1) throw py::value_error("num_envs must be >= 1, got " + std::to_string(n));
+    if (n > kMaxEnvs)
+      throw py::value_error("num_envs must be <= " + std::to_string(kMaxEnvs) + ", got " +
+                            std::to_string(n));
     if (threads < 1) throw py::value_error("threads must be >= 1, got " + std::to_string(threads));
+    if (threads > kMaxThreads)  // as `ocean train`'s threads key
+      throw py::value_error("threads must be <= " + std::to_string(kMaxThreads) + ", got " +
+                            std::to_string(threads));
     const std::vector<Task> train = family_->sample_tasks(0).train;
     std::vector<std::unique_ptr<Env>> envs;
     for (int i = 0; i < n; ++i) envs.push_back(family_->make_env(train[size_t(i) % train.size()]));

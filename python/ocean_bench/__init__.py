@@ -16,6 +16,7 @@ before the env changes. Tasks are the JSON objects of tasks.json (dicts, or thei
 
 import functools
 import json
+import operator
 import os
 import secrets
 
@@ -32,6 +33,16 @@ __all__ = ["families", "make", "make_vec", "task_sets", "load_agent", "Env", "Ve
            "Box"]
 
 _SEEDS = 2**64  # seeds are uint64
+_MAX_ENVS = 65536  # envs of one VectorEnv (the C++ side refuses more, naming num_envs)
+
+
+def _integer(name, value):
+    """`value` as an int (anything with __index__: int, numpy integers), else a TypeError naming
+    the argument."""
+    try:
+        return operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name} must be an integer, got {value!r}") from None
 
 
 class Box:
@@ -121,7 +132,10 @@ def families():
 def task_sets(family, seed, **params):
     """The family's fixed train/test tasks for `seed`, as `ocean train` draws them for a run with
     that seed and task_params (the JSON of its tasks.json): {"train": [...], "test": [...]}."""
-    return json.loads(_core.task_sets(family, int(seed), _params(params)))
+    seed = _integer("seed", seed)
+    if not 0 <= seed < _SEEDS:
+        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+    return json.loads(_core.task_sets(family, seed, _params(params)))
 
 
 _EnvBase = gymnasium.Env if gymnasium is not None else object
@@ -198,7 +212,13 @@ class VectorEnv(_VectorBase):
     def __init__(self, family, num_envs, threads=2, render_mode=None, **params):
         if render_mode is not None:
             raise ValueError(f"ocean_bench envs do not render (render_mode={render_mode!r})")
-        self._batch = _core.BatchEnv(family, int(num_envs), int(threads), _params(params))
+        num_envs, threads = _integer("num_envs", num_envs), _integer("threads", threads)
+        # Checked here too, so that a huge Python int names its argument (not an overflow).
+        if not 1 <= num_envs <= _MAX_ENVS:
+            raise ValueError(f"num_envs must be >= 1 and <= {_MAX_ENVS}, got {num_envs}")
+        if not 1 <= threads <= 64:
+            raise ValueError(f"threads must be >= 1 and <= 64 (as ocean train's), got {threads}")
+        self._batch = _core.BatchEnv(family, num_envs, threads, _params(params))
         self.family = family
         self.params = json.loads(self._batch.params)
         self.num_envs = self._batch.num_envs
@@ -246,7 +266,7 @@ def make(family, **params):
 
 
 def make_vec(family, n, threads=2, **params):
-    """A vector env of n envs of a family on `threads` threads."""
+    """A vector env of n envs (1 to 65536) of a family on `threads` threads (1 to 64)."""
     return VectorEnv(family, n, threads, **params)
 
 

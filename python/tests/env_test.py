@@ -210,6 +210,24 @@ class ErrorTest(unittest.TestCase):
         self.assertEqual(vec.step(a)[0].tobytes(), ref.step(a)[0].tobytes())
         with self.assertRaisesRegex(ValueError, "num_envs must be >= 1"):
             ocean_bench.make_vec(FAMILY, 0)
+        # Absurd counts are refused naming the argument (threads=1000 aborted the interpreter,
+        # 10**9 envs raised bad_alloc), and so are values that are not integers.
+        with self.assertRaisesRegex(ValueError, r"threads must be >= 1 and <= 64 .*, got 1000$"):
+            ocean_bench.make_vec(FAMILY, 4, threads=1000)
+        with self.assertRaisesRegex(ValueError, r"num_envs must be >= 1 and <= 65536, got 10+$"):
+            ocean_bench.make_vec(FAMILY, 10**9)
+        with self.assertRaisesRegex(ValueError, "threads must be <= 64, got 1000"):
+            ocean_bench._core.BatchEnv(FAMILY, 4, 1000, "{}")
+        with self.assertRaisesRegex(ValueError, "num_envs must be <= 65536, got 1000000"):
+            ocean_bench._core.BatchEnv(FAMILY, 10**6, 1, "{}")
+        with self.assertRaisesRegex(TypeError, "num_envs must be an integer, got 'x'"):
+            ocean_bench.make_vec(FAMILY, "x")
+        with self.assertRaisesRegex(TypeError, "threads must be an integer, got 2.5"):
+            ocean_bench.make_vec(FAMILY, 2, threads=2.5)
+        with self.assertRaisesRegex(TypeError, "seed must be an integer, got 'x'"):
+            ocean_bench.task_sets(FAMILY, seed="x")
+        with self.assertRaisesRegex(ValueError, "seed must be in"):
+            ocean_bench.task_sets(FAMILY, seed=-1)
         with self.assertRaisesRegex(ValueError, "2 tasks for 3 envs"):
             ocean_bench.make_vec(FAMILY, 3, threads=1).reset(
                 options={"tasks": ocean_bench.task_sets(FAMILY, 0)["test"][:2]})
