@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <variant>
 
+#include "bench/json_file.h"
+
 namespace ocean::bench {
 namespace {
 
@@ -144,10 +146,9 @@ void assign(Field& f, const Json& v) {
 }
 
 Json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open config");
+  std::ifstream in = open_input(path, "a config file");
   try {
-    return Json::parse(in);
+    return parse_json_strict<Json>(in, path);
   } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
@@ -304,7 +305,7 @@ Config load_config(const std::string& path, int depth) {
   Config c;
   const Json j = read_json_file(path);
   if (j.is_object() && j.contains("extends")) {
-    if (!j["extends"].is_string())
+    if (!j["extends"].is_string() || j["extends"].get<std::string>().empty())
       throw std::invalid_argument(path + ": 'extends' must name a preset file");
     if (depth == kMaxExtends)
       throw std::invalid_argument(path + ": 'extends' chain longer than " +

@@ -188,5 +188,41 @@ TEST(Config, AnExtendsCycleIsAnError) {
   }
 }
 
+// A key given twice in a config file (at any depth) is refused naming the key and the file; JSON
+// parsers silently keep the last value.
+TEST(Config, ADuplicateKeyIsRefusedNamingTheKeyAndFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "ocean_config_test_duplicate";
+  std::filesystem::create_directories(dir);
+  const std::string top = (dir / "top.json").string(), nested = (dir / "nested.json").string();
+  std::ofstream(top) << R"({"lr": 0.1, "seed": 1, "lr": 0.2})";
+  std::ofstream(nested) << R"({"task_params": {"train_tasks": 3, "train_tasks": 0},
+                               "latent": [{"family": "gaussian", "dim": 2, "dim": 3}]})";
+  EXPECT_EQ(error_of([&] { load_config(top); }),
+            top + ": duplicate key 'lr' (each key once: JSON would silently keep the last value)");
+  EXPECT_NE(error_of([&] {
+              load_config(nested);
+            }).find(nested + ": duplicate key 'train_tasks' in 'task_params'"),
+            std::string::npos);
+  std::ofstream(nested) << R"({"latent": [{"family": "gaussian", "dim": 2, "dim": 3}]})";
+  EXPECT_NE(error_of([&] { load_config(nested); }).find("duplicate key 'dim'"), std::string::npos);
+  std::ofstream(top) << R"({"a": {"x": 1}, "b": {"x": 2}, "seed": 1})";  // same key, two objects
+  EXPECT_NE(error_of([&] { load_config(top); }).find("unknown config key 'a'"), std::string::npos);
+}
+
+// A folder where a config file belongs (the file itself, or `extends`, or an empty `extends`)
+// names the file; it used to be "basic_filebuf::underflow error reading the file".
+TEST(Config, AFolderGivenAsAConfigFileIsNamed) {
+  const auto dir = std::filesystem::temp_directory_path() / "ocean_config_test_folder";
+  std::filesystem::create_directories(dir / "sub");
+  const std::string f = (dir / "c.json").string();
+  EXPECT_EQ(error_of([&] { load_config(dir.string()); }),
+            dir.string() + ": is a folder, not a config file");
+  std::ofstream(f) << R"({"extends": "sub"})";
+  EXPECT_EQ(error_of([&] { load_config(f); }),
+            (dir / "sub").string() + ": is a folder, not a config file");
+  std::ofstream(f) << R"({"extends": ""})";
+  EXPECT_EQ(error_of([&] { load_config(f); }), f + ": 'extends' must name a preset file");
+}
+
 }  // namespace
 }  // namespace ocean::bench

@@ -3,7 +3,8 @@ add_library(ocean_harness
     ${CMAKE_CURRENT_LIST_DIR}/config.cpp ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
     ${CMAKE_CURRENT_LIST_DIR}/trainer.cpp ${CMAKE_CURRENT_LIST_DIR}/on_policy.cpp
     ${CMAKE_CURRENT_LIST_DIR}/agent_factory.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/micro.cpp ${CMAKE_CURRENT_LIST_DIR}/checkpoint.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/micro.cpp ${CMAKE_CURRENT_LIST_DIR}/checkpoint.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/run_folder.cpp)
 target_link_libraries(ocean_harness PUBLIC ocean_baselines ocean_rl2 ocean_agent ocean_tasks nlohmann_json::nlohmann_json)
 ocean_add_test(metrics_test ${CMAKE_CURRENT_LIST_DIR}/metrics_test.cpp ocean_harness)
 ocean_add_test(config_test ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp ocean_harness)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -83,13 +84,22 @@ std::vector<std::string> split_csv(const std::string& line) {
 }  // namespace
 
 std::vector<Row> read_metrics_csv(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(path + ": is a folder, not a metrics file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open metrics file");
   std::string line;
-  if (!std::getline(in, line)) return {};
+  // A line ending in CRLF (the file went through an editor or tool of another platform) is
+  // read as if it ended in LF.
+  auto next_line = [&] {
+    if (!std::getline(in, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  if (!next_line()) return {};
   const std::vector<std::string> names = split_csv(line);
   std::vector<Row> rows;
-  for (int n = 2; std::getline(in, line); ++n) {
+  for (int n = 2; next_line(); ++n) {
     const std::vector<std::string> fields = split_csv(line);
     if (fields.size() != names.size())
       throw std::runtime_error(path + ": line " + std::to_string(n) + " has " +

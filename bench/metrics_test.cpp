@@ -64,5 +64,17 @@ TEST(RowJson, NonFiniteValuesRoundTrip) {
   EXPECT_THROW(row_from_json(nlohmann::json::array()), std::invalid_argument);
 }
 
+// A metrics.csv whose lines end in CRLF (it went through another platform's tools) reads as
+// the same rows; the error used to blame a valid number ("'-3\r' ... is not a number").
+TEST(MetricsLog, CrlfLineEndingsReadAsLf) {
+  const std::string path = temp_dir("crlf") + "/metrics.csv";
+  std::ofstream(path, std::ios::binary) << "iteration,test_return\r\n1,-3\r\n2,nan\r\n";
+  const std::vector<Row> rows = read_metrics_csv(path);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("test_return"), -3);
+  EXPECT_TRUE(std::isnan(rows[1].at("test_return")));
+  EXPECT_THROW(read_metrics_csv(temp_dir("crlf")), std::runtime_error);  // a folder
+}
+
 }  // namespace
 }  // namespace ocean::bench

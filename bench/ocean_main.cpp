@@ -2,8 +2,10 @@
 // kCommands (name, usage, one-line help, function), so adding a command is adding a row.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -15,6 +17,7 @@
 #include "bench/config.h"
 #include "bench/micro.h"
 #include "bench/report.h"
+#include "bench/run_folder.h"
 #include "bench/sweep.h"
 #include "bench/trainer.h"
 #include "sim/half_cheetah.h"
@@ -131,16 +134,44 @@ int report(ocean::bench::Trainer& t, const std::string& trajectories = "") {
 int train_command(std::span<char*> args) {
   if (args.empty() || std::string_view(args[0]) == "--help") {
     std::fprintf(args.empty() ? stderr : stdout,
-                 "usage: ocean train CONFIG.json [key=value ...]\nconfig keys:\n%s",
+                 "usage: ocean train CONFIG.json [key=value ...] [--overwrite]\n"
+                 "(a run_dir that already holds a run is refused; --overwrite replaces it)\n"
+                 "config keys:\n%s",
                  ocean::bench::help().c_str());
     return args.empty() ? kUsageError : kOk;
   }
   return guarded("train", [&] {
     ocean::bench::Config c = ocean::bench::load_config(args[0]);
-    for (char* a : args.subspan(1)) ocean::bench::apply_override(c, a);
-    std::unique_ptr<ocean::bench::Trainer> t;
+    bool overwrite = false;
+    std::map<std::string, std::string> given;  // key -> its override
+    for (char* a : args.subspan(1)) {
+      const std::string_view arg = a;
+      if (arg == "--overwrite") {
+        overwrite = true;
+        continue;
+      }
+      const std::string key(arg.substr(0, arg.find('=')));
+      if (const auto [it, fresh] = given.emplace(key, arg); !fresh)
+        throw std::invalid_argument("override '" + key + "' given twice on the command line ('" +
+                                    it->second + "', then '" + std::string(arg) +
+                                    "'): give each key once");
+      ocean::bench::apply_override(c, a);
+    }
     try {  // a value the config (with its overrides) may not take: name the file too
-      ocean::bench::validate(c);
+      ocean::bench::check_run_config(c);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(args[0]) + ": " + e.what());
+    }
+    // A run already in run_dir is never replaced by accident (nothing lost).
+    if (!overwrite) ocean::bench::refuse_existing_run(c.run_dir);
+    std::filesystem::create_directories(c.run_dir);
+    const ocean::bench::RunLock lock(c.run_dir);  // one writer at a time
+    if (overwrite)
+      ocean::bench::remove_run_files(c.run_dir);
+    else
+      ocean::bench::refuse_existing_run(c.run_dir);  // made while this waited for the lock
+    std::unique_ptr<ocean::bench::Trainer> t;
+    try {
       t = std::make_unique<ocean::bench::Trainer>(c);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string(args[0]) + ": " + e.what());
@@ -157,6 +188,9 @@ int resume_command(std::span<char*> args) {
     return kUsageError;
   }
   return guarded("resume", [&] {
+    if (!std::filesystem::is_directory(args[0]))
+      throw std::runtime_error(std::string(args[0]) + ": no such run folder");
+    const ocean::bench::RunLock lock(args[0]);  // one writer at a time
     std::unique_ptr<ocean::bench::Trainer> t = ocean::bench::Trainer::resume(args[0]);
     t->run(std::cerr);
     return report(*t);
@@ -174,8 +208,19 @@ int eval_command(std::span<char*> args) {
                  "checkpoint.bin or its run folder)\n");
     return kUsageError;
   }
-  return guarded("eval",
-                 [&] { return report(*ocean::bench::Trainer::open(args[0]), trajectories); });
+  return guarded("eval", [&] {
+    // A command that reads a run never writes inside one (its metrics.csv, say).
+    if (!trajectories.empty()) {
+      const std::string run = ocean::bench::enclosing_run_folder(trajectories);
+      if (!run.empty())
+        throw std::invalid_argument("--trajectories " + trajectories +
+                                    " lies inside the run folder " + run +
+                                    "; write it outside every run or sweep folder");
+      if (std::filesystem::is_directory(trajectories))
+        throw std::invalid_argument("--trajectories " + trajectories + " is a folder; name a file");
+    }
+    return report(*ocean::bench::Trainer::open(args[0]), trajectories);
+  });
 }
 
 // ocean bench update [--threads N] [--updates K] | ocean bench rollout [--steps N] |
@@ -269,7 +314,8 @@ struct Command {
 
 const Command kCommands[] = {
     {"tasks", "", "list every task family: dims, episode length, task counts", tasks_command},
-    {"train", "CONFIG [key=value ...]", "meta-train an agent (--help lists the keys)",
+    {"train", "CONFIG [key=value ...] [--overwrite]",
+     "meta-train an agent (--help lists the keys; --overwrite replaces a run in run_dir)",
      train_command},
     {"resume", "RUN_DIR", "continue a run from its last checkpoint", resume_command},
     {"eval", "CHECKPOINT [--trajectories FILE.csv]",

@@ -92,8 +92,8 @@ void Trainer::on_policy_iteration(Row& metrics, Row& timing) {
   try {
     stats = on_policy_->train_trials(trials_, rng_train_);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error("iteration " + std::to_string(iteration_) + ", PPO update: " +
-                             e.what() + "; the run stopped, its last checkpoint is intact");
+    throw std::runtime_error("iteration " + std::to_string(iteration_) +
+                             ", PPO update: " + e.what() + "; " + stopped_note(config_.run_dir));
   }
   const double train_s = std::chrono::duration<double>(Clock::now() - t1).count();
   const int per_epoch = config_.rl2_minibatch > 0

@@ -78,6 +78,33 @@ std::vector<std::pair<double, double>> points(const ReportRun& r, const std::str
   return out;
 }
 
+// (iteration, value) of the last row of a run that has `metric`, finite or not.
+std::optional<std::pair<double, double>> last_evaluation(const ReportRun& r,
+                                                         const std::string& metric) {
+  for (auto row = r.metrics.rbegin(); row != r.metrics.rend(); ++row)
+    if (const auto it = row->find(metric); it != row->end()) {
+      const auto i = row->find("iteration");
+      return std::make_pair(i == row->end() ? 0.0 : i->second, it->second);
+    }
+  return std::nullopt;
+}
+
+bool all_finite(std::span<const double> x) {
+  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+}
+
+// The bootstrap intervals of the report, or (nan, nan) over values that are not all finite (a
+// diverged run's): no interval can be drawn from them.
+const Interval kNoInterval{std::nan(""), std::nan("")};
+Interval interval_of_mean(std::span<const double> x, int resamples, Rng& rng) {
+  return all_finite(x) ? bootstrap_mean(x, kLevel, resamples, rng) : kNoInterval;
+}
+Interval interval_of_difference(std::span<const double> a, std::span<const double> b, int resamples,
+                                Rng& rng) {
+  return all_finite(a) && all_finite(b) ? bootstrap_mean_difference(a, b, kLevel, resamples, rng)
+                                        : kNoInterval;
+}
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
@@ -171,6 +198,14 @@ std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
                           [&](const ReportGroup& x) { return x.name == name; });
     if (g == groups.end()) g = groups.insert(groups.end(), ReportGroup{name, {}, {}, {}});
     const auto pts = points(r, options.metric);
+    if (const auto last = last_evaluation(r, options.metric);
+        last && !std::isfinite(last->second)) {
+      // Diverged: its last evaluation is what it reports (and flags), never an earlier one.
+      g->runs.push_back(&r);
+      g->final_values.push_back(last->second);
+      g->last10.push_back(last->second);
+      continue;
+    }
     if (pts.empty()) continue;  // no evaluation yet: listed as unfinished, not averaged
     g->runs.push_back(&r);
     g->final_values.push_back(pts.back().second);
@@ -212,8 +247,14 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
     ReportSummary::Group row{g.name,         {}, g.final_values, mean(g.final_values), {},
                              mean(g.last10), {}};
     for (const ReportRun* r : g.runs) row.seeds.push_back(r->config.value("seed", Json()));
-    row.final_ci = bootstrap_mean(g.final_values, kLevel, options.resamples, rng);
-    row.last10_ci = bootstrap_mean(g.last10, kLevel, options.resamples, rng);
+    row.final_ci = interval_of_mean(g.final_values, options.resamples, rng);
+    row.last10_ci = interval_of_mean(g.last10, options.resamples, rng);
+    for (size_t i = 0; i < g.runs.size(); ++i)
+      if (!std::isfinite(g.final_values[i])) {
+        const auto last = last_evaluation(*g.runs[i], options.metric);
+        s.diverged.push_back(g.runs[i]->dir + ": " + options.metric + " " + fmt(g.final_values[i]) +
+                             " at iteration " + std::to_string(long(last ? last->first : 0)));
+      }
     s.groups.push_back(std::move(row));
   }
   std::vector<std::string> diff = options.diff;
@@ -233,17 +274,16 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
                                 {},
                                 mean(ab[0]->last10) - mean(ab[1]->last10),
                                 {}};
-    d.final_ci = bootstrap_mean_difference(ab[0]->final_values, ab[1]->final_values, kLevel,
-                                           options.resamples, rng);
-    d.last10_ci =
-        bootstrap_mean_difference(ab[0]->last10, ab[1]->last10, kLevel, options.resamples, rng);
+    d.final_ci =
+        interval_of_difference(ab[0]->final_values, ab[1]->final_values, options.resamples, rng);
+    d.last10_ci = interval_of_difference(ab[0]->last10, ab[1]->last10, options.resamples, rng);
     s.difference = d;
     const auto paired = paired_by_seed(*ab[0], *ab[1]);
     if (!paired[0].empty()) {
       ReportSummary::Difference p{diff[0],         diff[1], paired[0].size(), mean(paired[0]), {},
                                   mean(paired[1]), {}};
-      p.final_ci = bootstrap_mean(paired[0], kLevel, options.resamples, rng);
-      p.last10_ci = bootstrap_mean(paired[1], kLevel, options.resamples, rng);
+      p.final_ci = interval_of_mean(paired[0], options.resamples, rng);
+      p.last10_ci = interval_of_mean(paired[1], options.resamples, rng);
       s.paired = p;
     }
   }
@@ -287,6 +327,12 @@ std::string report_markdown(const ReportSummary& s) {
        << "set): " << p->a << " - " << p->b << " final " << fmt(p->final) << " "
        << interval(p->final_ci) << ", last-10 " << fmt(p->last10) << " " << interval(p->last10_ci)
        << ".\n";
+  if (!s.diverged.empty()) {
+    md << "\nDiverged runs (their last evaluation is not finite; it is their final and last-10 "
+          "value, and their group's mean and intervals are not numbers):";
+    for (const std::string& d : s.diverged) md << "\n- DIVERGED " << d;
+    md << "\n";
+  }
   if (!s.unfinished.empty()) {
     md << "\nUnfinished runs (their last evaluation so far is counted):";
     for (const std::string& u : s.unfinished) md << "\n- " << u;
@@ -305,15 +351,17 @@ std::string report_markdown(const std::vector<ReportGroup>& groups, const Report
 
 nlohmann::json report_json(const ReportSummary& s) {
   const auto ci = [](const Interval& i) { return Json::array({i.low, i.high}); };
-  Json j = {{"metric", s.metric},
-            {"level", kLevel},
-            {"resamples", s.resamples},
-            {"groups", Json::array()},
-            {"unfinished", s.unfinished}};
+  Json j = {{"metric", s.metric},         {"level", kLevel},
+            {"resamples", s.resamples},   {"groups", Json::array()},
+            {"unfinished", s.unfinished}, {"diverged", s.diverged}};
   for (const ReportSummary::Group& g : s.groups) {
     Json per_seed = Json::array();
     for (size_t i = 0; i < g.seeds.size(); ++i)
-      per_seed.push_back({{"seed", g.seeds[i]}, {"final", g.final_values[i]}});
+      if (std::isfinite(g.final_values[i]))
+        per_seed.push_back({{"seed", g.seeds[i]}, {"final", g.final_values[i]}});
+      else  // "nan", "inf" or "-inf", as metrics.jsonl writes them, and flagged
+        per_seed.push_back(
+            {{"seed", g.seeds[i]}, {"final", format_value(g.final_values[i])}, {"diverged", true}});
     j["groups"].push_back({{"name", g.name},
                            {"seeds", g.seeds.size()},
                            {"final", g.final_mean},

@@ -46,7 +46,9 @@ struct ReportOptions {
 struct ReportGroup {
   std::string name;
   std::vector<const ReportRun*> runs;
-  std::vector<double> final_values, last10;  // per run: the last evaluation, the last 10's mean
+  // Per run: the last evaluation, the last 10's mean; both the last value when it is not finite
+  // (a diverged run).
+  std::vector<double> final_values, last10;
 };
 
 /// The runs grouped by `options.by` (in order of first appearance).
@@ -79,6 +81,7 @@ struct ReportSummary {
   std::vector<Group> groups;
   std::optional<Difference> difference, paired;  // of options.diff (or the only two groups)
   std::vector<std::string> unfinished;           // "DIR: K of N iterations"
+  std::vector<std::string> diverged;  // "DIR: METRIC nan at iteration K" (last value not finite)
 };
 ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
                                const ReportOptions& options);

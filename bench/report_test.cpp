@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -148,6 +149,40 @@ TEST(Report, AMissingMetricOrPathIsAnErrorNamingIt) {
   EXPECT_THROW(group_runs(runs, options), std::invalid_argument);
   const std::vector<std::string> nothing = {(root / "nothing").string()};
   EXPECT_THROW(load_runs(nothing), std::invalid_argument);
+}
+
+// A run whose last test_return is nan or inf diverged: it is reported with that value and
+// flagged, never with an earlier finite row (which `ocean report` used to take).
+TEST(Report, ADivergedRunIsReportedAsDivergedWithItsLastValue) {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_test_diverged";
+  fs::remove_all(root);
+  write_run(root / "runs" / "a-s0", "pearl", 0, {1, 2, 3}, 3);
+  write_run(root / "runs" / "a-s1", "pearl", 1, {1, 2, std::nan("")}, 3);
+  write_run(root / "runs" / "b-s0", "ocean", 0, {1, 5, 6}, 3);
+  write_run(root / "runs" / "b-s1", "ocean", 1, {1, 5, INFINITY}, 3);
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ReportOptions options;
+  options.by = {"agent"};
+  options.resamples = 200;
+  const std::vector<ReportGroup> groups = group_runs(runs, options);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].final_values[0], 3);
+  EXPECT_TRUE(std::isnan(groups[0].final_values[1]));  // not 2, the row before
+  EXPECT_TRUE(std::isinf(groups[1].final_values[1]));
+  const ReportSummary s = summarize_report(groups, options);
+  ASSERT_EQ(s.diverged.size(), 2u);
+  EXPECT_EQ(s.diverged[0], (root / "runs" / "a-s1").string() + ": test_return nan at iteration 3");
+  EXPECT_EQ(s.diverged[1], (root / "runs" / "b-s1").string() + ": test_return inf at iteration 3");
+  const std::string md = report_markdown(s);
+  EXPECT_NE(md.find("- DIVERGED " + s.diverged[0]), std::string::npos) << md;
+  EXPECT_NE(md.find("| pearl | 2 | nan |"), std::string::npos) << md;
+  EXPECT_NE(md.find("3.00 (0), nan (1)"), std::string::npos) << md;
+  const nlohmann::json j = report_json(s);
+  EXPECT_EQ(j["diverged"].size(), 2u);
+  EXPECT_EQ(j["groups"][0]["per_seed"][1],
+            (nlohmann::json{{"seed", 1}, {"final", "nan"}, {"diverged", true}}));
+  EXPECT_FALSE(report_svg(groups, options).empty());
 }
 
 }  // namespace

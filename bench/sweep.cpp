@@ -1,7 +1,6 @@
 #include "bench/sweep.h"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,7 +21,9 @@
 
 #include "agents/nn/serialize.h"
 #include "bench/config.h"
+#include "bench/json_file.h"
 #include "bench/metrics.h"
+#include "bench/run_folder.h"
 #include "bench/trainer.h"
 
 namespace ocean::bench {
@@ -85,6 +86,9 @@ Axis parse_axis(const std::string& spec, const std::string& name, const OrderedJ
       if (!keys.is_object())
         throw std::invalid_argument(spec + ": axis '" + name + "' variant '" + label +
                                     "' must be an object of config keys");
+      if (keys.contains("run_dir"))
+        throw std::invalid_argument(spec + ": axis '" + name + "' variant '" + label +
+                                    "' sets run_dir, which is the sweep's own");
       axis.values.emplace_back(sanitize(label), Json::parse(keys.dump()));
     }
   } else {
@@ -92,11 +96,16 @@ Axis parse_axis(const std::string& spec, const std::string& name, const OrderedJ
                                 "' must be a list of values or an object of named variants");
   }
   if (axis.values.empty()) throw std::invalid_argument(spec + ": axis '" + name + "' is empty");
+  if (name.empty()) throw std::invalid_argument(spec + ": an axis has an empty name");
   std::set<std::string> seen;
-  for (const auto& [label, keys] : axis.values)
+  for (const auto& [label, keys] : axis.values) {
+    if (label.empty())  // its run folders would be named "NAME-"
+      throw std::invalid_argument(spec + ": axis '" + name + "' has an empty " +
+                                  (v.is_array() ? "value label (\"\")" : "variant name"));
     if (!seen.insert(label).second)
       throw std::invalid_argument(spec + ": axis '" + name + "' has the label '" + label +
                                   "' twice");
+  }
   return axis;
 }
 
@@ -428,13 +437,8 @@ int print_status(const Sweep& sweep) {
 // runs still go on keeps it too.
 void lock_sweep(const std::string& dir) {
   fs::create_directories(dir);
-  const std::string path = (fs::path(dir) / "sweep.lock").string();
-  const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0644);
-  if (fd < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  if (flock(fd, LOCK_EX | LOCK_NB) != 0)
-    throw std::runtime_error(dir +
-                             ": another `ocean sweep` or its runs are running this sweep "
-                             "(they hold sweep.lock); wait for them or stop them");
+  FolderLock(dir, "sweep.lock", "another `ocean sweep` or the runs it started", true)
+      .keep_until_exit();
 }
 
 // `ocean sweep run RUN_DIR`: skip a finished run, resume one with a checkpoint, else start it
@@ -442,6 +446,9 @@ void lock_sweep(const std::string& dir) {
 int run_one(const std::string& dir) {
   if (!fs::exists(fs::path(dir) / "config.json"))
     throw std::invalid_argument(dir + ": no config.json (not a run folder of a sweep)");
+  // The run's own lock, beside the sweep's (which this process inherits from a local sweep): a
+  // Slurm task resubmitted while the first still runs is refused here.
+  const RunLock lock(dir);
   if (is_done(dir)) {
     std::printf("%s: already done\n", dir.c_str());
     return kOk;
@@ -503,12 +510,29 @@ Sweep load_sweep_spec(const std::string& path, const std::string& dir_override) 
 
 namespace {
 
+// The product of the axes' sizes, refused past kMaxSweepRuns before anything is expanded.
+void refuse_too_many_runs(const std::string& path, const std::vector<Axis>& axes) {
+  uint64_t count = 1;
+  bool overflow = false;
+  std::string sizes;
+  for (const Axis& axis : axes) {
+    const uint64_t n = axis.values.size();
+    overflow = overflow || count > UINT64_MAX / n;
+    count *= n;
+    sizes += (sizes.empty() ? "" : " x ") + std::to_string(n) + " " + axis.name;
+  }
+  if (overflow || count > kMaxSweepRuns)
+    throw std::invalid_argument(
+        path + ": " + (overflow ? "more than 2^64" : std::to_string(count)) + " runs (" + sizes +
+        "), more than the limit of " + std::to_string(kMaxSweepRuns) +
+        " runs per sweep; split it into smaller sweeps");
+}
+
 Sweep load_spec(const std::string& path, const std::string& dir_override) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open sweep spec");
+  std::ifstream in = open_input(path, "a sweep spec");
   OrderedJson spec;
   try {
-    spec = OrderedJson::parse(in);
+    spec = parse_json_strict<OrderedJson>(in, path);
   } catch (const OrderedJson::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
@@ -531,6 +555,8 @@ Sweep load_spec(const std::string& path, const std::string& dir_override) {
   if (spec.contains("name") && !spec["name"].is_string())
     throw std::invalid_argument(path + ": 'name' must be a string");
   sweep.name = spec.value("name", fs::path(sweep.dir).filename().string());
+  if (sweep.name.empty())
+    throw std::invalid_argument(path + ": 'name' is empty (it names the sweep's Slurm job)");
   if (spec.contains("slurm")) {
     for (const auto& [key, v] : spec["slurm"].items()) {
       std::string* field = key == "time"        ? &sweep.slurm.time
@@ -549,6 +575,9 @@ Sweep load_spec(const std::string& path, const std::string& dir_override) {
       spec.contains("overrides") ? Json::parse(spec["overrides"].dump()) : Json::object();
   if (!overrides.is_object())
     throw std::invalid_argument(path + ": 'overrides' must be an object of config keys");
+  if (overrides.contains("run_dir"))
+    throw std::invalid_argument(path + ": overrides: 'run_dir' is the sweep's own (" +
+                                "SWEEP_DIR/runs/NAME); move the sweep with 'dir' or --dir");
   Config base = load_config((here / spec["preset"].get<std::string>()).string());
   try {
     apply_json(base, overrides);
@@ -560,24 +589,33 @@ Sweep load_spec(const std::string& path, const std::string& dir_override) {
   if (spec.contains("axes")) {
     if (!spec["axes"].is_object()) throw std::invalid_argument(path + ": 'axes' must be an object");
     for (const auto& [name, v] : spec["axes"].items()) {
+      if (name == "run_dir")
+        throw std::invalid_argument(path + ": axis 'run_dir': run_dir is the sweep's own (" +
+                                    "SWEEP_DIR/runs/NAME), not an axis");
       axes.push_back(parse_axis(path, name, v));
       sweep.axes.push_back(name);
     }
   }
-  // Every point of the product, as one value index per axis, the first axis outermost.
-  std::vector<std::vector<size_t>> points(1);
-  for (const Axis& axis : axes) {
-    std::vector<std::vector<size_t>> longer;
-    for (const auto& p : points)
-      for (size_t v = 0; v < axis.values.size(); ++v) {
-        longer.push_back(p);
-        longer.back().push_back(v);
-      }
-    points = std::move(longer);
-  }
-  if (spec.contains("runs")) {  // an explicit list of points, by label
+  std::vector<std::vector<size_t>> points(1);  // one value index per axis
+  if (!spec.contains("runs")) {
+    // Every point of the product, the first axis outermost; counted before it is expanded.
+    refuse_too_many_runs(path, axes);
+    for (const Axis& axis : axes) {
+      std::vector<std::vector<size_t>> longer;
+      for (const auto& p : points)
+        for (size_t v = 0; v < axis.values.size(); ++v) {
+          longer.push_back(p);
+          longer.back().push_back(v);
+        }
+      points = std::move(longer);
+    }
+  } else {  // an explicit list of points, by label
     if (!spec["runs"].is_array() || spec["runs"].empty())
       throw std::invalid_argument(path + ": 'runs' must be a non-empty list of {axis: label}");
+    if (spec["runs"].size() > kMaxSweepRuns)
+      throw std::invalid_argument(path + ": 'runs' lists " + std::to_string(spec["runs"].size()) +
+                                  " runs, more than the limit of " + std::to_string(kMaxSweepRuns) +
+                                  " runs per sweep; split it into smaller sweeps");
     std::vector<std::vector<size_t>> picked;
     for (const auto& point : spec["runs"]) {
       if (!point.is_object() || point.size() != axes.size())
@@ -619,8 +657,8 @@ Sweep load_spec(const std::string& path, const std::string& dir_override) {
     if (!names.insert(run.name).second)
       throw std::invalid_argument(path + ": two runs are named '" + run.name + "'");
     c.run_dir = "runs/" + run.name;
-    try {
-      validate(c);
+    try {  // all that the run's Trainer would check, before any folder is written
+      check_run_config(c);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(path + ": run " + run.name + ": " + e.what());
     }
@@ -634,27 +672,46 @@ Sweep load_spec(const std::string& path, const std::string& dir_override) {
 
 Sweep open_sweep(const std::string& dir) {
   const fs::path file = fs::path(dir) / "sweep.json";
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(dir + ": not a sweep folder (no sweep.json)");
+  if (!fs::exists(file)) throw std::invalid_argument(dir + ": not a sweep folder (no sweep.json)");
+  std::ifstream in = open_input(file.string(), "a sweep file");
   Json j;
   try {
-    j = Json::parse(in);
+    j = parse_json_strict<Json>(in, file.string());
   } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw std::invalid_argument(file.string() + ": invalid JSON: " + e.what());
   }
+  // What `ocean sweep SPEC` writes; anything else is named, not reported as a JSON exception.
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument(file.string() + ": not a sweep file written by `ocean sweep` (" +
+                                what + ")");
+  };
+  auto string_at = [&](const Json& o, const char* key, const std::string& where) {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_string())
+      bad(where + "'" + key + "' is missing or not a string");
+    return o[key].get<std::string>();
+  };
   Sweep s;
   s.dir = dir;
-  try {
-    s.name = j.at("name").get<std::string>();
-    s.axes = j.at("axes").get<std::vector<std::string>>();
-    for (const Json& r : j.at("runs"))
-      s.runs.push_back({r.at("name").get<std::string>(), r.at("labels"), r.at("config")});
-    s.slurm.time = j.at("slurm").at("time").get<std::string>();
-    s.slurm.mem = j.at("slurm").at("mem").get<std::string>();
-    s.slurm.partition = j.at("slurm").at("partition").get<std::string>();
-  } catch (const Json::exception& e) {
-    throw std::invalid_argument(file.string() + ": not a sweep file: " + e.what());
+  s.name = string_at(j, "name", "");
+  if (!j.contains("axes") || !j["axes"].is_array()) bad("'axes' is missing or not a list");
+  for (const Json& a : j["axes"]) {
+    if (!a.is_string()) bad("an entry of 'axes' is not a string");
+    s.axes.push_back(a.get<std::string>());
   }
+  if (!j.contains("runs") || !j["runs"].is_array()) bad("'runs' is missing or not a list");
+  for (const Json& r : j["runs"]) {
+    const std::string where = "a run's ";
+    const std::string name = string_at(r, "name", where);
+    if (!r.contains("labels") || !r["labels"].is_object())
+      bad("run " + name + ": 'labels' is missing or not an object");
+    if (!r.contains("config") || !r["config"].is_object())
+      bad("run " + name + ": 'config' is missing or not an object");
+    s.runs.push_back({name, r["labels"], r["config"]});
+  }
+  if (!j.contains("slurm")) bad("'slurm' is missing");
+  s.slurm.time = string_at(j["slurm"], "time", "slurm ");
+  s.slurm.mem = string_at(j["slurm"], "mem", "slurm ");
+  s.slurm.partition = string_at(j["slurm"], "partition", "slurm ");
   return s;
 }
 

@@ -38,12 +38,17 @@ struct Sweep {
   SlurmSettings slurm;
 };
 
+/// The most runs one sweep may have: a spec whose axes' product (or 'runs' list) is longer is
+/// refused, counted before anything is expanded.
+inline constexpr size_t kMaxSweepRuns = 100000;
+
 /// Expands the spec at `path`: keys `preset` (a config file, relative to the spec), `dir` (the
 /// sweep folder, relative to the spec; `dir_override` replaces it), `name`, `overrides` (config
 /// keys), `axes` (axis -> list of values of the config key of that name, or -> object of named
 /// variants, each an object of config keys), `runs` (optional list of {axis: label} picking
 /// points of the product) and `slurm` ({time, mem, partition}). An unknown key, an empty axis,
-/// an unknown label or a bad config value is a std::invalid_argument naming it and the file.
+/// an unknown label, a bad config value or more than kMaxSweepRuns runs is a
+/// std::invalid_argument naming it and the file.
 Sweep load_sweep_spec(const std::string& path, const std::string& dir_override = "");
 /// The sweep in `dir` (its sweep.json).
 Sweep open_sweep(const std::string& dir);

@@ -16,7 +16,9 @@
 #include <sstream>
 #include <thread>
 
+#include "bench/config.h"
 #include "bench/metrics.h"
+#include "bench/run_folder.h"
 
 namespace ocean::bench {
 namespace {
@@ -263,6 +265,131 @@ TEST(LocalBackend, ASecondSweepOnTheSameFolderIsRefused) {
   close(fd);
   EXPECT_EQ(run_ocean({"sweep", spec.string()}), 0);
   EXPECT_TRUE(fs::exists(dir / "sweep/runs/seed-1/metrics.csv"));
+}
+
+// A sweep's size is counted from its axes before anything is expanded: 1000 x 1000 values (1e6
+// runs, which used to take 5.6 GB in a minute) is refused at once naming the count.
+TEST(SweepSpec, TooManyRunsAreRefusedBeforeTheyAreExpanded) {
+  const fs::path dir = fresh_dir("too_many");
+  std::string values;
+  for (int i = 0; i < 1000; ++i) values.append(i ? "," : "").append(std::to_string(i));
+  const fs::path spec =
+      write_spec(dir, R"("axes": {"seed": [)" + values + R"(], "lr": [)" + values + "]}");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(error_of(spec), spec.string() +
+                                ": 1000000 runs (1000 seed x 1000 lr), more than the limit of "
+                                "100000 runs per sweep; split it into smaller sweeps");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  std::string product = R"("axes": {)";  // 2^70 runs: the count itself would overflow
+  for (int a = 0; a < 70; ++a)
+    product.append(a ? "," : "").append("\"a").append(std::to_string(a)).append("\": [1, 2]");
+  EXPECT_NE(error_of(write_spec(dir, product + "}")).find(": more than 2^64 runs ("),
+            std::string::npos);
+}
+
+// A duplicate key, run_dir as an axis or override, an empty name, and a run whose full config
+// (task parameters included) its Trainer would refuse: each refused naming it and the file,
+// before any folder is written.
+TEST(SweepSpec, SilentlyAcceptedSpecsAreRefused) {
+  const fs::path dir = fresh_dir("silent");
+  const std::string p = (dir / "spec.json").string() + ": ";
+  const std::pair<std::string, std::string> cases[] = {
+      {R"("axes": {"seed": [1, 2]}, "axes": {"seed": [3]})", p + "duplicate key 'axes'"},
+      {R"("overrides": {"lr": 0.1, "lr": 0.2})", p + "duplicate key 'lr' in 'overrides'"},
+      {R"("axes": {"agent": {"a": {"seed": 1, "seed": 2}}})", p + "duplicate key 'seed' in 'a'"},
+      {R"("overrides": {"run_dir": "x"})", p + "overrides: 'run_dir' is the sweep's own"},
+      {R"("axes": {"run_dir": ["a", "b"]})", p + "axis 'run_dir': run_dir is the sweep's own"},
+      {R"("axes": {"agent": {"a": {"run_dir": "x"}}})",
+       p + "axis 'agent' variant 'a' sets run_dir"},
+      {R"("name": "")", p + "'name' is empty"},
+      {R"("axes": {"agent": {"": {"agent": "pearl"}}})", p + "axis 'agent' has an empty variant"},
+      {R"("axes": {"comment": ["", "x"]})", p + "axis 'comment' has an empty value label"},
+      {R"("axes": {"task_params": [{"train_tasks": 0}]})",
+       p + "run task_params---train-tasks--0-: family point-robot: parameter \"train_tasks\""},
+      {R"("overrides": {"max_path_length": 5})", p + "run run: config key 'max_path_length'"},
+      {R"("axes": {"latent": [[{"family": "gaussain", "groups": 1, "dim": 2}]]})", p + "run "},
+  };
+  for (const auto& [body, expected] : cases) {
+    const fs::path spec = write_spec(dir, body);
+    EXPECT_EQ(error_of(spec).rfind(expected, 0), 0u) << body << "\n" << error_of(spec);
+    EXPECT_EQ(run_ocean({"sweep", spec.string()}), 1) << body;
+    EXPECT_FALSE(fs::exists(dir / "sweep")) << body;
+  }
+}
+
+// `ocean sweep status` on a folder whose sweep.json is not one `ocean sweep` wrote names the
+// file and what is wrong, not a json.exception.
+TEST(SweepStatus, ABadSweepJsonIsNamed) {
+  const fs::path dir = fresh_dir("bad_sweep_json");
+  fs::create_directories(dir / "sweep");
+  auto error = [&] {
+    try {
+      open_sweep((dir / "sweep").string());
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string file = (dir / "sweep/sweep.json").string();
+  std::ofstream(file) << R"({"name": "x"})";
+  EXPECT_EQ(error(), file +
+                         ": not a sweep file written by `ocean sweep` ('axes' is missing or not a "
+                         "list)");
+  std::ofstream(file) << R"({"name": "x", "axes": [], "runs": [{"name": 3}]})";
+  EXPECT_NE(error().find("a run's 'name' is missing or not a string"), std::string::npos);
+  std::ofstream(file) << R"({"name": "x", "axes": [], "runs": [], "slurm": {"time": "1"}})";
+  EXPECT_NE(error().find("slurm 'mem' is missing"), std::string::npos);
+  EXPECT_EQ(error().find("json.exception"), std::string::npos);
+  fs::remove(file);
+  fs::create_directories(file);
+  EXPECT_EQ(error(), file + ": is a folder, not a sweep file");
+}
+
+// The first line `ocean ARGS` prints on stderr, and its exit code.
+std::pair<int, std::string> ocean_error(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string command = OCEAN_BINARY;
+  for (const std::string& a : args) command += " '" + a + "'";
+  const fs::path err = dir / "stderr.txt";
+  const int status = std::system((command + " >/dev/null 2>" + err.string()).c_str());
+  std::ifstream in(err);
+  std::string line;
+  std::getline(in, line);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, line};
+}
+
+// Every command that writes a run folder takes its run.lock: while another process holds it,
+// `ocean resume`, `ocean sweep run` (a resubmitted Slurm task) and `ocean train --overwrite`
+// are refused in one line naming the holder's pid, and the folder stays as it was; a sweep's
+// runs take the lock themselves (the sweep holds only sweep.lock), and once it is free they run.
+TEST(RunLock, ASecondWriterOnARunIsRefusedNamingThePid) {
+  const fs::path dir = fresh_dir("run_lock");
+  const fs::path spec =
+      write_spec(dir, R"("axes": {"seed": [1]}, "overrides": {"num_iterations": 2})");
+  ASSERT_EQ(run_ocean({"sweep", spec.string()}), 0);
+  const fs::path run = dir / "sweep/runs/seed-1";
+  ASSERT_TRUE(fs::exists(run / "run.lock"));
+  Config c = load_config((run / "config.json").string());
+  c.num_iterations = 3;  // no longer done: `ocean sweep run` would resume it
+  std::ofstream(run / "config.json") << to_json(c).dump(2);
+  const std::string checkpoint = slurp(run / "checkpoint.bin");
+  {
+    const RunLock held(run.string());
+    const std::string expected = run.string() + " is in use: pid " + std::to_string(getpid()) +
+                                 " holds " + (run / "run.lock").string();
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"resume", run.string()},
+          {"sweep", "run", run.string()},
+          {"train", (run / "config.json").string(), "run_dir=" + run.string(), "--overwrite"}}) {
+      const auto [code, line] = ocean_error(args, dir);
+      EXPECT_EQ(code, 1) << args[0];
+      EXPECT_NE(line.find(expected), std::string::npos) << line;
+      EXPECT_EQ(slurp(run / "checkpoint.bin"), checkpoint) << args[0];
+    }
+    EXPECT_EQ(slurp(run / "run.lock"), std::to_string(getpid()) + "\n");
+  }
+  EXPECT_EQ(slurp(run / "run.lock"), "");                   // released: emptied
+  EXPECT_EQ(run_ocean({"sweep", "run", run.string()}), 0);  // free again: it runs
+  EXPECT_EQ(read_metrics_csv((run / "metrics.csv").string()).size(), 3u);
 }
 
 }  // namespace

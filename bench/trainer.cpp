@@ -14,6 +14,7 @@
 #include "agents/nn/serialize.h"
 #include "bench/agent_factory.h"
 #include "bench/checkpoint.h"
+#include "ocean/latent_space.h"
 #include "tasks/registry.h"
 
 namespace ocean::bench {
@@ -50,6 +51,21 @@ void check_tasks_file(const std::string& path, const tasks::TaskSet& expected) {
                              "and seed give (edited, or from another run)");
 }
 
+// A cap below the episode would cut every episode before its later goal switches, and a
+// replay buffer must hold one trajectory.
+void check_episode_length(const Config& c, int max_steps) {
+  if (c.max_path_length < max_steps)
+    throw std::invalid_argument(
+        "config key 'max_path_length': " + std::to_string(c.max_path_length) +
+        " is shorter than the " + std::to_string(max_steps) + "-step episodes of task " + c.task +
+        " (set it to " + std::to_string(max_steps) +
+        ", or shorten the episodes with task_params.max_steps)");
+  if (c.replay_buffer_size < max_steps)
+    throw std::invalid_argument(
+        "config key 'replay_buffer_size': " + std::to_string(c.replay_buffer_size) +
+        " holds less than one " + std::to_string(max_steps) + "-step trajectory");
+}
+
 std::string format_duration(double s) {
   std::ostringstream out;
   if (s >= 3600) out << int(s / 3600) << "h";
@@ -78,6 +94,22 @@ std::vector<double> Evaluation::by_trajectory() const {
   return sum;
 }
 
+void check_run_config(const Config& config) {
+  validate(config);
+  check_episode_length(config,
+                       tasks::make_family(config.task, config.task_params)->dims().max_steps);
+  const std::string& a = config.agent;  // the latent specs its agent reads (agent_factory.cpp)
+  if (a == "pearl" || a == "stochastic-pearl" || a == "ocean" || a == "ocean-rnn")
+    LatentSpace::from_json(config.latent, "latent");
+  if (a.rfind("ocean", 0) == 0) LatentSpace::from_json(config.local_latent, "local_latent");
+}
+
+std::string stopped_note(const std::string& run_dir) {
+  return std::filesystem::exists(run_dir + "/checkpoint.bin")
+             ? "the run stopped, its last checkpoint is intact"
+             : "the run stopped before its first checkpoint (none was written)";
+}
+
 Trainer::Trainer(Config config) : Trainer(std::move(config), true) {}
 
 Trainer::~Trainer() = default;
@@ -93,19 +125,9 @@ Trainer::Trainer(Config config, bool fresh)
   family_ = tasks::make_family(config_.task, config_.task_params);
   task_set_ = family_->sample_tasks(uint64_t(config_.seed));
   tasks::EnvDims dims = family_->dims();
-  // A cap below the episode would cut every episode before its later goal switches.
-  if (config_.max_path_length < dims.max_steps)
-    throw std::invalid_argument(
-        "config key 'max_path_length': " + std::to_string(config_.max_path_length) +
-        " is shorter than the " + std::to_string(dims.max_steps) + "-step episodes of task " +
-        config_.task + " (set it to " + std::to_string(dims.max_steps) +
-        ", or shorten the episodes with task_params.max_steps)");
+  check_episode_length(config_, dims.max_steps);
   max_path_ = dims.max_steps;
   if (observes_goal(config_)) dims.obs_dim += family_->goal_dim();  // sac-oracle
-  if (config_.replay_buffer_size < max_path_)
-    throw std::invalid_argument(
-        "config key 'replay_buffer_size': " + std::to_string(config_.replay_buffer_size) +
-        " holds less than one " + std::to_string(max_path_) + "-step trajectory");
   Rng init(uint64_t(config_.seed) * 4);
   agent_ = make_agent(config_, dims.obs_dim, dims.act_dim, init);
   obs_.resize(dims.obs_dim);
@@ -168,7 +190,23 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& checkpoint) {
                        : p.has_parent_path() ? p.parent_path()
                                              : fs::path(".");
   const fs::path ckpt = fs::is_directory(p) ? p / "checkpoint.bin" : p;
-  if (!fs::exists(ckpt)) throw std::runtime_error(ckpt.string() + ": no checkpoint yet");
+  if (!fs::exists(ckpt)) {
+    const bool run = fs::exists(dir / "config.json");
+    throw std::runtime_error(
+        ckpt.string() + ": no checkpoint yet" +
+        (run ? "" : " (" + dir.string() + " is not a run folder: no config.json)"));
+  }
+  if (!fs::is_directory(p)) {  // a file: a checkpoint, in its run folder (config.json, tasks.json)
+    char magic[9] = {};
+    std::ifstream(ckpt, std::ios::binary).read(magic, sizeof magic);
+    if (!fs::is_regular_file(ckpt) || std::string_view(magic, sizeof magic) != "OCEANCKPT")
+      throw std::runtime_error(checkpoint +
+                               ": not an ocean checkpoint (no OCEANCKPT header); give a "
+                               "checkpoint.bin or its run folder");
+    if (!fs::exists(dir / "config.json"))
+      throw std::runtime_error(checkpoint + ": its folder " + dir.string() +
+                               " has no config.json (a checkpoint is read in its run folder)");
+  }
   return load_run(dir.string(), ckpt.string());
 }
 
@@ -327,8 +365,8 @@ void Trainer::off_policy_iteration(Row& metrics, Row& timing) {
     for (int s = 0; s < config_.num_train_steps_per_itr; ++s) train_step(sums);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("iteration " + std::to_string(iteration_) + ", train step " +
-                             std::to_string(train_steps_) + ": " + e.what() +
-                             "; the run stopped, its last checkpoint is intact");
+                             std::to_string(train_steps_) + ": " + e.what() + "; " +
+                             stopped_note(config_.run_dir));
   }
   const double train_s = seconds_since(t1);
   for (const auto& [k, v] : sums) metrics[k] = v / std::max(1, config_.num_train_steps_per_itr);
@@ -390,6 +428,11 @@ void Trainer::run(std::ostream& progress, int stop_after) {
     progress << std::defaultfloat << std::setprecision(3) << "  (sample " << sample_s << "s, train "
              << train_s << "s, eval " << eval_s << "s)  ETA " << format_duration(eta) << std::endl;
   }
+  // A run of 0 iterations is complete too: its checkpoint holds the untrained agent, which
+  // `ocean eval` evaluates (and a sweep counts the run done).
+  if (config_.num_iterations == 0 && iteration_ == 0 &&
+      !std::filesystem::exists(config_.run_dir + "/checkpoint.bin"))
+    save_checkpoint();
 }
 
 }  // namespace ocean::bench

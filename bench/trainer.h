@@ -32,6 +32,14 @@ struct Evaluation {
   std::vector<double> by_trajectory() const;
 };
 
+/// Checks all of a run's config that its Trainer would, without writing anything: the values
+/// (validate), the task family's parameters, max_path_length and replay_buffer_size against
+/// its episodes, and the latent specs. std::invalid_argument naming the key.
+void check_run_config(const Config& config);
+/// How a run that stopped on an error leaves `run_dir`: "its last checkpoint is intact", or
+/// that it stopped before its first checkpoint.
+std::string stopped_note(const std::string& run_dir);
+
 class Trainer {
  public:
   /// A new run in config.run_dir (created; config.json and tasks.json written into it).

@@ -202,8 +202,35 @@ TEST(Trainer, NonFiniteLossStopsTheRunAndKeepsTheCheckpoint) {
     const std::string what = e.what();
     EXPECT_NE(what.find("iteration 0"), std::string::npos) << what;
     EXPECT_NE(what.find("qf_loss"), std::string::npos) << what;
+    EXPECT_NE(what.find("its last checkpoint is intact"), std::string::npos) << what;
   }
   EXPECT_EQ(slurp(ckpt), before);
+  // In a run folder with no checkpoint yet, the message says so (it used to claim one intact).
+  bad.run_dir = tiny("nan_fresh").run_dir;
+  try {
+    Trainer(bad).run(log);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("stopped before its first checkpoint (none was written)"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("intact"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(bad.run_dir) / "checkpoint.bin"));
+}
+
+// num_iterations 0 makes a complete run: its checkpoint (the untrained agent) opens for
+// evaluation; it used to leave a folder that `ocean eval` rejected ("no checkpoint yet").
+TEST(Trainer, ZeroIterationsLeaveAnEvaluableRun) {
+  Config c = tiny("zero");
+  c.num_iterations = 0;
+  std::ostringstream log;
+  Trainer(c).run(log);
+  std::unique_ptr<Trainer> t = Trainer::open(c.run_dir);
+  EXPECT_EQ(t->iteration(), 0);
+  EXPECT_EQ(t->evaluate(t->task_set().test, t->eval_seed()).returns.size(),
+            t->task_set().test.size() * size_t(c.num_evals));
 }
 
 // A two-stage toy family for the schedule test: 1-D, goal switch at max_steps / 2; each reset

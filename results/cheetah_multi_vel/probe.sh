@@ -19,8 +19,9 @@ COMMON=(agent=pearl num_tasks_sample=1 meta_batch=1 num_initial_steps=1000 num_s
 MV='task_params={"train_tasks":1,"test_tasks":1,"low":-1,"high":3,"max_steps":200,"jitter":12}'
 run() {  # name iterations overrides...
   local name=$1 its=$2; shift 2
+  # --overwrite: the probe's scratch runs (runs/ is not kept) are replaced on each invocation.
   "$OCEAN" train "$PRESET" "${COMMON[@]}" num_iterations="$its" "$@" run_dir=runs/probe-$name \
-    > /dev/null 2> "runs/probe-$name.log"
+    --overwrite > /dev/null 2> "runs/probe-$name.log"
   python3 - "runs/probe-$name" "$name" <<'PY'
 import bisect, csv, json, statistics as st, sys
 d, name = sys.argv[1], sys.argv[2]
