@@ -242,13 +242,20 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
   ReportSummary s;
   s.metric = options.metric;
   s.resamples = options.resamples;
-  Rng rng(2020);  // fixed: the same runs give the same report
+  Rng rng(2020);      // fixed: the same runs give the same report
+  Rng rliable(2021);  // the IQM and P(A > B) intervals: their own stream, the others' unchanged
   for (const ReportGroup& g : groups) {
-    ReportSummary::Group row{g.name,         {}, g.final_values, mean(g.final_values), {},
-                             mean(g.last10), {}};
+    ReportSummary::Group row{
+        g.name, {}, g.final_values, mean(g.final_values), {}, mean(g.last10), {}, 0, {}};
     for (const ReportRun* r : g.runs) row.seeds.push_back(r->config.value("seed", Json()));
     row.final_ci = interval_of_mean(g.final_values, options.resamples, rng);
     row.last10_ci = interval_of_mean(g.last10, options.resamples, rng);
+    row.iqm = iqm(g.final_values);
+    row.iqm_ci = kNoInterval;
+    if (all_finite(g.final_values)) {
+      const std::vector<std::vector<double>> one_task = {g.final_values};
+      row.iqm_ci = bootstrap_aggregate_iqm(one_task, kLevel, options.resamples, rliable);
+    }
     for (size_t i = 0; i < g.runs.size(); ++i)
       if (!std::isfinite(g.final_values[i])) {
         const auto last = last_evaluation(*g.runs[i], options.metric);
@@ -278,6 +285,16 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
         interval_of_difference(ab[0]->final_values, ab[1]->final_values, options.resamples, rng);
     d.last10_ci = interval_of_difference(ab[0]->last10, ab[1]->last10, options.resamples, rng);
     s.difference = d;
+    if (all_finite(ab[0]->final_values) && all_finite(ab[1]->final_values)) {
+      const std::vector<TaskRuns> task = {{ab[0]->final_values, ab[1]->final_values}};
+      ReportSummary::Improvement im{diff[0], diff[1], probability_of_improvement(task), {}, "", 0};
+      im.ci = bootstrap_probability_of_improvement(task, kLevel, options.resamples, rliable);
+      im.verdict = im.ci.low > 0.5    ? diff[0] + " > " + diff[1]
+                   : im.ci.high < 0.5 ? diff[0] + " < " + diff[1]
+                                      : "inconclusive";
+      im.seeds_needed = seeds_needed(ab[0]->final_values, ab[1]->final_values);
+      s.improvement = im;
+    }
     const auto paired = paired_by_seed(*ab[0], *ab[1]);
     if (!paired[0].empty()) {
       ReportSummary::Difference p{diff[0],         diff[1], paired[0].size(), mean(paired[0]), {},
@@ -305,8 +322,9 @@ std::string report_markdown(const ReportSummary& s) {
   md << "`" << s.metric << "`: final = the last evaluation, last-10 = the mean of the last "
      << kLastN << " evaluations; 95% percentile-bootstrap intervals of the mean over seeds ("
      << s.resamples << " resamples).\n\n";
-  md << "| group | seeds | final | 95% CI | last-10 | 95% CI | per seed: final (seed) |\n"
-     << "|---|---|---|---|---|---|---|\n";
+  md << "| group | seeds | final | 95% CI | last-10 | 95% CI | IQM (final) | 95% CI | per seed: "
+        "final (seed) |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   size_t fewest = SIZE_MAX;
   for (const ReportSummary::Group& g : s.groups) {
     fewest = std::min(fewest, g.seeds.size());
@@ -315,7 +333,7 @@ std::string report_markdown(const ReportSummary& s) {
       per_seed += (i ? ", " : "") + fmt(g.final_values[i]) + " (" + g.seeds[i].dump() + ")";
     md << "| " << g.name << " | " << g.seeds.size() << " | " << fmt(g.final_mean) << " | "
        << interval(g.final_ci) << " | " << fmt(g.last10_mean) << " | " << interval(g.last10_ci)
-       << " | " << per_seed << " |\n";
+       << " | " << fmt(g.iqm) << " | " << interval(g.iqm_ci) << " | " << per_seed << " |\n";
   }
   if (const auto& d = s.difference)
     md << "\nDifference " << d->a << " - " << d->b
@@ -327,6 +345,19 @@ std::string report_markdown(const ReportSummary& s) {
        << "set): " << p->a << " - " << p->b << " final " << fmt(p->final) << " "
        << interval(p->final_ci) << ", last-10 " << fmt(p->last10) << " " << interval(p->last10_ci)
        << ".\n";
+  if (const auto& im = s.improvement) {
+    md << "\nProbability of improvement P(" << im->a << " > " << im->b
+       << ") = " << fmt(im->probability) << " " << interval(im->ci)
+       << " (final values over all pairs of seeds, stratified bootstrap): " << im->verdict;
+    if (im->verdict == "inconclusive")
+      md << (std::isnan(im->seeds_needed)
+                 ? std::string("; too few seeds to estimate how many it would need")
+                 : "; the observed difference of means would need " +
+                       (std::isinf(im->seeds_needed) ? std::string("infinitely many")
+                                                     : std::to_string(long(im->seeds_needed))) +
+                       " seeds per group (two-sided 5% test, power 0.8)");
+    md << ".\n";
+  }
   if (!s.diverged.empty()) {
     md << "\nDiverged runs (their last evaluation is not finite; it is their final and last-10 "
           "value, and their group's mean and intervals are not numbers):";
@@ -368,6 +399,8 @@ nlohmann::json report_json(const ReportSummary& s) {
                            {"final_ci", ci(g.final_ci)},
                            {"last10", g.last10_mean},
                            {"last10_ci", ci(g.last10_ci)},
+                           {"iqm", g.iqm},
+                           {"iqm_ci", ci(g.iqm_ci)},
                            {"per_seed", per_seed}});
   }
   const auto diff = [&](const std::optional<ReportSummary::Difference>& d) {
@@ -382,6 +415,16 @@ nlohmann::json report_json(const ReportSummary& s) {
   };
   j["difference"] = diff(s.difference);
   j["paired"] = diff(s.paired);
+  j["improvement"] = Json();
+  if (const auto& im = s.improvement)
+    j["improvement"] = {{"a", im->a},
+                        {"b", im->b},
+                        {"probability", im->probability},
+                        {"ci", ci(im->ci)},
+                        {"verdict", im->verdict},
+                        {"seeds_needed", std::isnan(im->seeds_needed)   ? Json()
+                                         : std::isinf(im->seeds_needed) ? Json("inf")
+                                                                        : Json(im->seeds_needed)}};
   return j;
 }
 

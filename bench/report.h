@@ -1,8 +1,10 @@
 #pragma once
 // `ocean report`: tables and learning curves of runs, grouped by sweep axes or config keys. Per
 // group: the number of seeds, the mean final value and the mean of the last 10 evaluations,
-// each with a 95% percentile-bootstrap interval over seeds, and the per-seed values; the
-// difference between two groups with its interval; an SVG of the mean curves with interval
+// each with a 95% percentile-bootstrap interval over seeds, the interquartile mean (rliable)
+// and the per-seed values; between two groups the difference with its interval and the
+// probability of improvement P(A > B) with its stratified bootstrap interval, the verdict it
+// gives and the seeds the observed effect would need; an SVG of the mean curves with interval
 // bands (and a PNG when rsvg-convert is on PATH). Reads run folders, never writes into them.
 
 #include <array>
@@ -67,6 +69,18 @@ struct ReportSummary {
     Interval final_ci;
     double last10_mean = 0;
     Interval last10_ci;
+    double iqm = 0;  // interquartile mean of the final values, its bootstrap interval
+    Interval iqm_ci;
+  };
+  // P(a > b) of the final values (rliable), its stratified bootstrap interval, the verdict it
+  // gives ("a > b" above 0.5, "a < b" below, "inconclusive" holding it) and the seeds per group
+  // the observed mean difference would need (two-sided 5% test at power 0.8).
+  struct Improvement {
+    std::string a, b;
+    double probability = 0;
+    Interval ci;
+    std::string verdict;
+    double seeds_needed = 0;
   };
   struct Difference {  // a - b, each group resampled on its own or paired by seed
     std::string a, b;
@@ -80,6 +94,7 @@ struct ReportSummary {
   int resamples = 0;
   std::vector<Group> groups;
   std::optional<Difference> difference, paired;  // of options.diff (or the only two groups)
+  std::optional<Improvement> improvement;        // of the same two groups
   std::vector<std::string> unfinished;           // "DIR: K of N iterations"
   std::vector<std::string> diverged;  // "DIR: METRIC nan at iteration K" (last value not finite)
 };

@@ -72,6 +72,11 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
             std::string::npos)
       << md;
   EXPECT_EQ(md.find("Unfinished"), std::string::npos) << md;
+  // Every ocean seed (20, 21, 22) beats every pearl seed (10, 11, 12): P = 1 in every
+  // resample, so the verdict is ocean > pearl; with three seeds the IQM is the mean.
+  EXPECT_NE(md.find("P(ocean > pearl) = 1.00 [1.00, 1.00]"), std::string::npos) << md;
+  EXPECT_NE(md.find("stratified bootstrap): ocean > pearl."), std::string::npos) << md;
+  EXPECT_NE(md.find("| 21.00 | [20.00, 22.00] | 20.00 (0)"), std::string::npos) << md;
 
   // The JSON holds the numbers of the same summary (the same resampled intervals).
   const ReportSummary summary = summarize_report(groups, options);
@@ -89,6 +94,9 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
   EXPECT_DOUBLE_EQ(j["paired"]["final_ci"][1].get<double>(), 10);
   EXPECT_NEAR(j["paired"]["last10"].get<double>(), 14.9, 1e-12);  // 15 + s - (1 + s / 10)
   EXPECT_TRUE(j["unfinished"].empty());
+  EXPECT_EQ(j["improvement"]["verdict"], "ocean > pearl");
+  EXPECT_DOUBLE_EQ(j["improvement"]["probability"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["groups"][1]["iqm"].get<double>(), 11.0);
 
   const std::string svg = report_svg(groups, options);
   size_t curves = 0;
@@ -97,6 +105,37 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
     ++curves;
   EXPECT_EQ(curves, 2u);
   EXPECT_NE(svg.find("ocean (3 seeds)"), std::string::npos);
+}
+
+// Overlapping groups: P(A > B) holds 0.5 in its interval, the verdict is inconclusive and the
+// report says how many seeds the observed difference would need; one clearly below reads B > A.
+TEST(Report, ProbabilityOfImprovementVerdicts) {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_poi_test";
+  fs::remove_all(root);
+  const std::vector<double> a = {1, 4, 2, 5, 3}, b = {2, 3, 1, 6, 2.5};
+  for (int seed = 0; seed < 5; ++seed) {
+    write_run(root / "runs" / ("a-s" + std::to_string(seed)), "a", seed, {a[size_t(seed)]}, 1);
+    write_run(root / "runs" / ("b-s" + std::to_string(seed)), "b", seed, {b[size_t(seed)]}, 1);
+    write_run(root / "runs" / ("c-s" + std::to_string(seed)), "c", seed, {-10.0 - seed}, 1);
+  }
+  ReportOptions options;
+  options.by = {"agent"};
+  options.resamples = 2000;
+  options.diff = {"a", "b"};
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);  // the groups point into it
+  const std::vector<ReportGroup> groups = group_runs(runs, options);
+  const ReportSummary s = summarize_report(groups, options);
+  ASSERT_TRUE(s.improvement);
+  EXPECT_DOUBLE_EQ(s.improvement->probability, probability_of_improvement(a, b));
+  EXPECT_EQ(s.improvement->verdict, "inconclusive");
+  EXPECT_DOUBLE_EQ(s.improvement->seeds_needed, seeds_needed(a, b));
+  EXPECT_NE(report_markdown(s).find("seeds per group (two-sided 5% test, power 0.8)"),
+            std::string::npos);
+  options.diff = {"c", "a"};
+  const ReportSummary below = summarize_report(groups, options);
+  EXPECT_EQ(below.improvement->verdict, "c < a");
+  EXPECT_DOUBLE_EQ(below.improvement->probability, 0.0);
 }
 
 TEST(Report, UnfinishedRunsAreNamed) {

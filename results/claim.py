@@ -13,10 +13,10 @@ and per group against the floors. Every number comes from `ocean report`: the di
 A and B paired by seed (a seed's runs share its task set), with its 95% bootstrap interval,
 read from the test_return.json that `ocean report` writes beside its Markdown.
 
-The verdict of `A>B`: reproduced if the interval of the final difference lies above 0, not
-reproduced if it lies below 0, inconclusive if it holds 0. Of `A=B`: inconclusive if it holds
-0 (equal within the interval: consistent with the claim, not a proof of it), not reproduced
-otherwise. Writes DIR/README.md, DIR/test_return.{md,json,svg} and DIR/verdicts.json."""
+The verdict of `A>B`: reproduced if the 95% stratified-bootstrap interval of the probability
+of improvement P(A > B) (rliable) lies above 0.5, not reproduced if it lies below 0.5,
+inconclusive if it holds 0.5. Of `A=B`: inconclusive if it holds 0.5 (consistent with the
+claim, not a proof of it), not reproduced otherwise. The paired difference is shown beside it. Writes DIR/README.md, DIR/test_return.{md,json,svg} and DIR/verdicts.json."""
 import json
 import os
 import re
@@ -52,11 +52,13 @@ def groups_of(numbers):
 
 
 def paired(sweep, a, b, scratch):
-    d = report(sweep, scratch, diff=(a, b))[1]["paired"]
+    numbers = report(sweep, scratch, diff=(a, b))[1]
+    d, im = numbers["paired"], numbers["improvement"]
     if d is None:
         sys.exit(f"claim.py: {a} and {b} do not share their seeds: no paired difference")
     return {"seeds": d["seeds"], "final": d["final"], "ci": d["final_ci"], "last10": d["last10"],
-            "last10_ci": d["last10_ci"]}
+            "last10_ci": d["last10_ci"], "poi": im["probability"], "poi_ci": im["ci"],
+            "seeds_needed": im["seeds_needed"]}
 
 
 def resolve(name, rows):
@@ -67,11 +69,19 @@ def resolve(name, rows):
     return max(names, key=lambda n: rows[n]["final"])
 
 
-def verdict(kind, ci):
-    lo, hi = ci
+def verdict(kind, poi_ci):
+    """From the interval of P(A > B) (rliable's probability of improvement, stratified bootstrap):
+    A>B is reproduced above 0.5, not reproduced below, inconclusive when it holds 0.5; A=B is
+    inconclusive (consistent) when it holds 0.5, not reproduced otherwise."""
+    lo, hi = poi_ci
     if kind == ">":
-        return "reproduced" if lo > 0 else "not reproduced" if hi < 0 else "inconclusive"
-    return "inconclusive" if lo <= 0 <= hi else "not reproduced"
+        return "reproduced" if lo > 0.5 else "not reproduced" if hi < 0.5 else "inconclusive"
+    return "inconclusive" if lo <= 0.5 <= hi else "not reproduced"
+
+
+def needed(r):
+    n = r["seeds_needed"]
+    return "-" if r["verdict"] != "inconclusive" or n is None else str(n if n == "inf" else int(n))
 
 
 def main():
@@ -100,7 +110,7 @@ def main():
         a, kind, b = resolve(m.group(1), rows), m.group(2), resolve(m.group(3), rows)
         d = paired(sweep, a, b, scratch)
         results.append({"claim": claim, "a": a, "b": b, "kind": kind, **d,
-                        "verdict": verdict(kind, d["ci"])})
+                        "verdict": verdict(kind, d["poi_ci"])})
     floors = []
     still = "zero-action" if "zero-action" in rows else None
     for g in rows:
@@ -128,16 +138,23 @@ def main():
         w("## Machine and wall time (`sweep/sweep_log.txt`)\n\n")
         w("".join("    " + line + "\n" for line in log.splitlines()) + "\n")
         w("## Verdicts\n\n")
-        w("Paired by seed (a seed's runs share its task set), final test return, 95% bootstrap "
-          "interval over seeds; `A>B` is reproduced when the interval lies above 0, not "
-          "reproduced below 0, inconclusive when it holds 0; `A=B` is inconclusive (consistent) "
-          "when it holds 0, not reproduced otherwise.\n\n")
-        w("| claim | as run | seeds | final A - B | 95% CI | last-10 A - B | 95% CI | verdict |\n")
-        w("|---|---|---|---|---|---|---|---|\n")
+        w("Final test return. The verdict reads the probability of improvement P(A > B) over all "
+          "pairs of seeds (Agarwal et al. 2021, rliable) and its 95% stratified-bootstrap "
+          "interval: `A>B` is reproduced when the interval lies above 0.5, not reproduced below "
+          "0.5, inconclusive when it holds 0.5 (then: the seeds per agent that the observed "
+          "difference of means would need, two-sided 5% test at power 0.8); `A=B` is "
+          "inconclusive (consistent) when it holds 0.5, not reproduced otherwise. Beside it the "
+          "difference paired by seed (a seed's runs share its task set) with its 95% bootstrap "
+          "interval over seeds.\n\n")
+        w("| claim | as run | seeds | P(A > B) | 95% CI | final A - B (paired) | 95% CI | "
+          "last-10 A - B | 95% CI | verdict | seeds needed |\n")
+        w("|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in results:
-            w(f"| `{r['claim']}` | {r['a']} {r['kind']} {r['b']} | {r['seeds']} | {r['final']:.2f} | "
+            w(f"| `{r['claim']}` | {r['a']} {r['kind']} {r['b']} | {r['seeds']} | {r['poi']:.2f} | "
+              f"[{r['poi_ci'][0]:.2f}, {r['poi_ci'][1]:.2f}] | {r['final']:.2f} | "
               f"[{r['ci'][0]:.2f}, {r['ci'][1]:.2f}] | {r['last10']:.2f} | "
-              f"[{r['last10_ci'][0]:.2f}, {r['last10_ci'][1]:.2f}] | **{r['verdict']}** |\n")
+              f"[{r['last10_ci'][0]:.2f}, {r['last10_ci'][1]:.2f}] | **{r['verdict']}** | "
+              f"{needed(r)} |\n")
         if floors:
             w("\nEach group against standing still (`zero-action`, paired by seed): did it learn "
               "anything?\n\n| group | final - still | 95% CI | last-10 - still | 95% CI |\n"
@@ -150,7 +167,8 @@ def main():
         w(md)
         w("\n" + extra("paper.md"))
     for r in results:
-        print(f"{folder}: {r['a']} {r['kind']} {r['b']}: final {r['final']:.2f} "
+        print(f"{folder}: {r['a']} {r['kind']} {r['b']}: P(A > B) {r['poi']:.2f} "
+              f"[{r['poi_ci'][0]:.2f}, {r['poi_ci'][1]:.2f}], final {r['final']:.2f} "
               f"[{r['ci'][0]:.2f}, {r['ci'][1]:.2f}] -> {r['verdict']}")
 
 
