@@ -5,4 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-./build/bench/ocean train results/presets/quickstart.json "$@"
+# Each call replaces the quickstart's own folder (runs/quickstart); a run_dir=... of yours is
+# never replaced (ocean train refuses a folder that holds a run).
+overwrite=(--overwrite)
+for a in "$@"; do [[ "$a" == run_dir=* ]] && overwrite=(); done
+./build/bench/ocean train results/presets/quickstart.json "$@" "${overwrite[@]}"
