@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "agents/nn/layers.h"
-#include "baselines/context_agent.h"
 #include "baselines/rl2_agent.h"
 #include "bench/agent_factory.h"
 #include "tasks/batch_env.h"
