@@ -56,6 +56,13 @@ class MetaAgent {
   /// naming the loss if any loss is not finite (before any parameter changes).
   virtual TrainStats train(const MetaBatch& batch, Rng& rng) = 0;
 
+  /// The current global belief's mean and variance per latent number (LatentSpace::moments),
+  /// for the spread of beliefs over tasks; false for an agent without one (RL2, ProMP, E-MAML,
+  /// OCEAN w/o Global).
+  virtual bool belief_moments(std::vector<double>& mean, std::vector<double>& var) const {
+    (void)mean, (void)var;
+    return false;
+  }
   /// Whether the RL batch must hold whole trajectories in order (OCEAN's local encoder).
   virtual bool trains_on_trajectories() const { return false; }
   /// Width of a context row this agent expects.

@@ -43,6 +43,10 @@ class ContextAgent : public MetaAgent {
   void observe(const float* obs, const float* action, float reward, const float* next_obs,
                bool terminal, Rng& rng) override;
   TrainStats train(const MetaBatch& batch, Rng& rng) override;
+  bool belief_moments(std::vector<double>& mean, std::vector<double>& var) const override {
+    global_.space().moments(global_.belief(), 0, mean, var);
+    return true;
+  }
   int context_dim() const override { return context_dim_; }
   void save(BinaryWriter& out) const override;
   void load(BinaryReader& in) override;

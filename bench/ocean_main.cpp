@@ -1,5 +1,6 @@
 // ocean: the project's command-line program. `ocean COMMAND ARGS...`; each command is one entry of
 // kCommands (name, usage, one-line help, function), so adding a command is adding a row.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -170,6 +171,11 @@ void print_evaluation(const ocean::bench::Evaluation& e, const ocean::tasks::Tas
   std::printf("%-29s", "mean");
   for (double r : by) std::printf(" %9.3f", r);
   std::printf("\nAverageReturn_all_test_tasks (last trajectory): %.3f\n", e.final_return());
+  if (const double spread = e.belief_spread(); std::isfinite(spread))
+    std::printf(
+        "belief spread over test tasks (variance of the global posterior's means over tasks / "
+        "its mean variance): %.4g\n",
+        spread);
 }
 
 // Evaluates on the test tasks and prints the table; with `trajectories`, every step goes there

@@ -470,7 +470,8 @@ AcrossSummary summarize_across(const std::vector<ReportRun>& runs, const ReportO
                                   ") is not above standing still (" + fmt(st.still) +
                                   "): no scale to normalise by");
   }
-  // Per group name, the normalised final values of each stratum (nullopt where it is missing).
+  // Per group name, the normalised final values of each stratum that has the group, and those
+  // strata's names.
   const auto normalised = [&](const std::string& name) {
     std::vector<std::vector<double>> per;
     std::vector<std::string> in;
@@ -517,8 +518,7 @@ AcrossSummary summarize_across(const std::vector<ReportRun>& runs, const ReportO
     std::tie(kind, c.a, c.b) = parse_claim(text);
     if (c.b.rfind("best(", 0) == 0)
       throw std::invalid_argument("claim '" + text + "': best(...) is per task; name the group");
-    const auto [a, in_a] = normalised(c.a);
-    const auto [b, in_b] = normalised(c.b);
+    const std::vector<std::vector<double>> a = normalised(c.a).first, b = normalised(c.b).first;
     if (a.size() < s.strata.size() || b.size() < s.strata.size())
       throw std::invalid_argument("claim '" + text + "': no group '" +
                                   (a.size() < s.strata.size() ? c.a : c.b) + "' in every " + key);

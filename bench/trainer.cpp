@@ -100,6 +100,10 @@ std::vector<double> Evaluation::by_block(int size) const {
   return sum;
 }
 
+double Evaluation::belief_spread() const {
+  return ocean::belief_spread(belief_means, belief_vars);
+}
+
 std::vector<double> Evaluation::by_trajectory() const {
   std::vector<double> sum, count;
   for (const auto& r : returns)
@@ -327,6 +331,11 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
           agent_->infer_posterior_from_online_context();
       }
       e.returns.push_back(std::move(returns));
+      std::vector<double> mean, var;
+      if (agent_->belief_moments(mean, var)) {
+        e.belief_means.push_back(std::move(mean));
+        e.belief_vars.push_back(std::move(var));
+      }
     }
     ++log.task;
   }
@@ -433,6 +442,8 @@ void Trainer::run(std::ostream& progress, int stop_after) {
       const std::vector<double> by = test.by_trajectory();
       for (size_t k = 0; k < by.size(); ++k)
         metrics["test_return_traj" + std::to_string(k)] = by[k];
+      if (const double spread = test.belief_spread(); std::isfinite(spread))
+        metrics["belief_spread"] = spread;
       if (maml_style()) {  // pre- and post-update (ProMP's Step_j-AverageReturn on test tasks)
         const std::vector<double> steps = test.by_block(on_policy_->trials_per_task());
         for (size_t j = 0; j < steps.size(); ++j)

@@ -37,6 +37,11 @@ struct Evaluation {
   /// Mean return of trajectories [k * size, (k + 1) * size) over tasks and trajectories: a MAML
   /// agent's phases.
   std::vector<double> by_block(int size) const;
+  /// Each (task, run)'s global belief at its end, as MetaAgent::belief_moments gives it: empty
+  /// for an agent without one.
+  std::vector<std::vector<double>> belief_means, belief_vars;
+  /// ocean::belief_spread of those beliefs (NaN for fewer than 2 or none).
+  double belief_spread() const;
 };
 
 /// Checks all of a run's config that its Trainer would, without writing anything: the values

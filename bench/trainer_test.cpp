@@ -111,6 +111,27 @@ TEST(Trainer, TrajectoryDumpMatchesTheEvaluation) {
     }
 }
 
+// The evaluation keeps each test task's final global belief and logs their spread: above 0 once
+// the posterior comes from each task's own context, 0 while every task keeps the prior.
+TEST(Trainer, EvaluationLogsTheSpreadOfBeliefsOverTasks) {
+  Config c = tiny("spread");
+  std::ostringstream log;
+  Trainer t(c);
+  t.run(log, 1);
+  const Evaluation e = t.evaluate(t.task_set().test, 5);
+  ASSERT_EQ(e.belief_means.size(), t.task_set().test.size());
+  ASSERT_EQ(e.belief_vars.size(), t.task_set().test.size());
+  EXPECT_EQ(e.belief_means[0].size(), 2u);  // the gaussian latent's 2 numbers
+  EXPECT_GT(e.belief_spread(), 0.0);
+  EXPECT_NE(slurp(fs::path(c.run_dir) / "metrics.csv").find("belief_spread"), std::string::npos);
+
+  Config prior = tiny("spread_prior");
+  prior.num_exp_traj_eval = 1000;  // no trajectory is followed by a posterior
+  Trainer p(prior);
+  p.run(log, 1);
+  EXPECT_EQ(p.evaluate(p.task_set().test, 5).belief_spread(), 0.0);
+}
+
 // OCEAN trains on whole trajectories; a falling humanoid ends most of them early.
 TEST(Trainer, OceanTrainsOnTrajectoriesThatEndEarly) {
   Config c = tiny("ocean_humanoid");

@@ -430,6 +430,63 @@ void LatentSpace::sample(const PosteriorValue<T>& q, Rng& rng, Matrix<T>& z) con
   }
 }
 
+template <class T>
+void LatentSpace::moments(const PosteriorValue<T>& q, Eigen::Index row, std::vector<double>& mean,
+                          std::vector<double>& var) const {
+  mean.assign(size_t(sample_width_), 0.0);
+  var.assign(size_t(sample_width_), 0.0);
+  Eigen::Index start = 0;
+  for (size_t k = 0; k < blocks_.size(); ++k) {
+    const LatentBlock& b = blocks_[k];
+    const auto& p = q.blocks[k];
+    for (int g = 0; g < b.groups; ++g) {
+      const Eigen::Index c0 = g * b.dim;
+      double total = 0;  // dirichlet: A, the group's concentration
+      if (b.family == LatentFamily::kDirichlet)
+        for (int i = 0; i < b.dim; ++i) total += double(p.a(row, c0 + i));
+      for (int i = 0; i < b.dim; ++i) {
+        const Eigen::Index c = c0 + i;
+        const size_t j = size_t(start + c);
+        switch (b.family) {
+          case LatentFamily::kGaussian:
+          case LatentFamily::kLogitNormal:
+            mean[j] = double(p.a(row, c));
+            var[j] = double(p.b(row, c));
+            break;
+          case LatentFamily::kCategorical:
+            mean[j] = std::exp(double(p.a(row, c)));
+            var[j] = mean[j] * (1 - mean[j]);
+            break;
+          case LatentFamily::kDirichlet:
+            mean[j] = double(p.a(row, c)) / total;
+            var[j] = mean[j] * (1 - mean[j]) / (total + 1);
+            break;
+        }
+      }
+    }
+    start += b.width();
+  }
+}
+
+double belief_spread(const std::vector<std::vector<double>>& means,
+                     const std::vector<std::vector<double>>& vars) {
+  const size_t n = means.size();
+  if (n < 2 || vars.size() != n || means[0].empty()) return std::nan("");
+  const size_t width = means[0].size();
+  double between = 0, within = 0;
+  for (size_t j = 0; j < width; ++j) {
+    double sum = 0, sq = 0;
+    for (size_t i = 0; i < n; ++i) {
+      sum += means[i][j];
+      within += vars[i][j] / double(n);
+    }
+    const double m = sum / double(n);
+    for (size_t i = 0; i < n; ++i) sq += (means[i][j] - m) * (means[i][j] - m);
+    between += sq / double(n);
+  }
+  return between / within;
+}
+
 #define OCEAN_LATENT_INSTANTIATE(T)                                                          \
   template Posterior LatentSpace::per_step<T>(Tape<T>&, Var) const;                          \
   template Posterior LatentSpace::product<T>(Tape<T>&, Var, int, int, Product) const;        \
@@ -439,7 +496,9 @@ void LatentSpace::sample(const PosteriorValue<T>& q, Rng& rng, Matrix<T>& z) con
   template Var LatentSpace::kl<T>(Tape<T>&, const Posterior&, const Posterior&) const;       \
   template PosteriorValue<T> LatentSpace::values<T>(const Tape<T>&, const Posterior&) const; \
   template PosteriorValue<T> LatentSpace::prior_values<T>() const;                           \
-  template void LatentSpace::sample<T>(const PosteriorValue<T>&, Rng&, Matrix<T>&) const;
+  template void LatentSpace::sample<T>(const PosteriorValue<T>&, Rng&, Matrix<T>&) const;    \
+  template void LatentSpace::moments<T>(const PosteriorValue<T>&, Eigen::Index,              \
+                                        std::vector<double>&, std::vector<double>&) const;
 OCEAN_LATENT_INSTANTIATE(float)
 OCEAN_LATENT_INSTANTIATE(double)
 #undef OCEAN_LATENT_INSTANTIATE

@@ -80,6 +80,14 @@ inline constexpr double kMinConcentration = 1e-3;
 /// widths together): far above any network here, and far from int overflow.
 inline constexpr int kMaxLatentWidth = 1 << 16;
 
+/// How far apart a belief's tasks are: over N tasks' beliefs (each a mean and a variance per
+/// sample number, as LatentSpace::moments gives), the variance over tasks of the means summed
+/// over numbers, divided by the mean over tasks of the variances summed over numbers. 0 when
+/// every task has the same belief (the prior, say); above 1 when the tasks' beliefs sit further
+/// apart than each is wide. NaN for fewer than 2 tasks or beliefs of no width.
+double belief_spread(const std::vector<std::vector<double>>& means,
+                     const std::vector<std::vector<double>>& vars);
+
 /// A composite latent space: blocks side by side.
 class LatentSpace {
  public:
@@ -138,6 +146,12 @@ class LatentSpace {
   /// when z already has that shape.
   template <class T>
   void sample(const PosteriorValue<T>& q, Rng& rng, nn::Matrix<T>& z) const;
+  /// The mean and variance of each of a posterior's sample numbers (width each) at `row`:
+  /// gaussian (mu, sigma^2); dirichlet (alpha_i / A, m_i (1 - m_i) / (A + 1)); categorical the
+  /// category's (p_i, p_i (1 - p_i)), not its relaxed sample's; logit_normal in logit space.
+  template <class T>
+  void moments(const PosteriorValue<T>& q, Eigen::Index row, std::vector<double>& mean,
+               std::vector<double>& var) const;
 
   /// Dirichlet blocks draw their Gammas by the inverse CDF of one uniform each instead of
   /// Marsaglia-Tsang: slower, but with the generator's state fixed the sample is then a smooth

@@ -230,6 +230,53 @@ TEST(LatentSpace, OffTapeSamplesFollowThePosterior) {
   for (int c = 2; c < 5; ++c) EXPECT_NEAR(mean(0, c), 1.0 / 3, 4 * std::sqrt(beta_var / n));
 }
 
+// moments() gives the mean and variance of what sample() draws: gaussian and dirichlet
+// coordinates against 100000 samples (means within 4 standard errors, variances within 3%); a
+// categorical's are its category probabilities p (1 - p).
+TEST(LatentSpace, MomentsAreThoseOfTheSamples) {
+  const LatentSpace space = LatentSpace::from_json(json::parse(
+      R"([{"family": "gaussian", "dim": 2}, {"family": "dirichlet", "dim": 3},
+          {"family": "categorical", "dim": 2}])"));
+  PosteriorValue<double> q = space.prior_values<double>();
+  q.blocks[0].a << 0.5, -2.0;
+  q.blocks[0].b << 0.3, 4.0;
+  q.blocks[1].a << 0.5, 2.0, 4.5;
+  q.blocks[2].a << std::log(0.2), std::log(0.8);
+  std::vector<double> mean, var;
+  space.moments(q, 0, mean, var);
+  ASSERT_EQ(mean.size(), 7u);
+  ASSERT_EQ(var.size(), 7u);
+  EXPECT_NEAR(mean[2], 0.5 / 7, 1e-12);
+  EXPECT_NEAR(var[2], (0.5 / 7) * (6.5 / 7) / 8, 1e-12);
+  EXPECT_NEAR(mean[5], 0.2, 1e-12);
+  EXPECT_NEAR(var[6], 0.16, 1e-12);
+  Rng rng(8);
+  const int n = 100000;
+  M z, sum = M::Zero(1, 7), sq = M::Zero(1, 7);
+  for (int i = 0; i < n; ++i) {
+    space.sample(q, rng, z);
+    sum += z;
+    sq += z.cwiseProduct(z);
+  }
+  for (int c = 0; c < 5; ++c) {
+    const double m = sum(0, c) / n, v = sq(0, c) / n - m * m;
+    EXPECT_NEAR(m, mean[size_t(c)], 4 * std::sqrt(var[size_t(c)] / n)) << "coordinate " << c;
+    EXPECT_NEAR(v, var[size_t(c)], 0.03 * var[size_t(c)]) << "coordinate " << c;
+  }
+}
+
+// belief_spread: the variance over tasks of the means over the mean variance, on known numbers.
+TEST(LatentSpace, BeliefSpreadIsBetweenOverWithin) {
+  // Two tasks at -1 and +1 in one number, each of variance 0.5: (1 + 1) / 2 / 0.5 = 2.
+  EXPECT_NEAR(belief_spread({{-1.0}, {1.0}}, {{0.5}, {0.5}}), 2.0, 1e-12);
+  // Summed over numbers: the second number is the same for both tasks and adds only width.
+  EXPECT_NEAR(belief_spread({{-1.0, 3.0}, {1.0, 3.0}}, {{0.5, 0.5}, {0.5, 0.5}}), 1.0, 1e-12);
+  // Every task at the prior: 0.
+  EXPECT_EQ(belief_spread({{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}, {{1, 1}, {1, 1}, {1, 1}}), 0.0);
+  EXPECT_TRUE(std::isnan(belief_spread({{1.0}}, {{1.0}})));
+  EXPECT_TRUE(std::isnan(belief_spread({}, {})));
+}
+
 TEST(LatentSpace, GradientsFromEncoderOutputs) {
   // Families with noise that does not depend on the parameters: reseeding makes the sample a
   // deterministic function of the outputs. (The Dirichlet sample's gradient is checked with

@@ -42,6 +42,11 @@ class OceanAgent : public MetaAgent {
                bool terminal, Rng& rng) override;
   TrainStats train(const MetaBatch& batch, Rng& rng) override;
   bool trains_on_trajectories() const override { return true; }
+  bool belief_moments(std::vector<double>& mean, std::vector<double>& var) const override {
+    if (!global_) return false;
+    global_->space().moments(global_->belief(), 0, mean, var);
+    return true;
+  }
   int context_dim() const override { return context_dim_; }
   void save(BinaryWriter& out) const override;
   void load(BinaryReader& in) override;
