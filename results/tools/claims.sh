@@ -87,7 +87,7 @@ claim results/paper/cheetah_fwd_back/small \
   "Cheetah-Fwd-Back, the paper protocol with small networks (paper-small): test return" 'ocean=pearl'
 claim results/paper/main_figure/cheetah-multi-direc/small \
   "Cheetah-Multi-Direc, the paper protocol with small networks (paper-small): test return" \
-  'ocean>pearl'
+  'ocean>pearl' 'ocean>stochastic-pearl'
 # across OUT DIR... -- CLAIM...: a claim's tasks together (`ocean report --across task`): each
 # task's final values normalised between its standing still and its oracle, the IQM pooled over
 # the tasks and P(A > B) averaged over them, with stratified intervals; OUT/test_return-across-task.md.
