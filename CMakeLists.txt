@@ -86,11 +86,12 @@ if(OCEAN_FUZZ)
   add_subdirectory(fuzz)
 endif()
 if(OCEAN_BUILD_TESTS)
-  # The calibration rule of results/calibration/ on made-up curves (Python's standard library).
+  # The calibration rule of results/calibration/ (results/tools/calibrate.py) on made-up curves
+  # (Python's standard library).
   find_program(OCEAN_PYTHON3 python3)
   if(OCEAN_PYTHON3)
     add_test(NAME calibrate_test COMMAND ${OCEAN_PYTHON3}
-                                         ${PROJECT_SOURCE_DIR}/results/calibration/calibrate_test.py)
+                                         ${PROJECT_SOURCE_DIR}/results/tools/calibrate_test.py)
     set_tests_properties(calibrate_test PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
   endif()
 endif()

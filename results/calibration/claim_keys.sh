@@ -16,9 +16,9 @@ if [[ "${1:-}" != --report-only ]]; then
 fi
 mkdir -p "$OUT/logs"
 R=$OUT/sweep/runs
-python3 results/calibration/calibrate.py "$R/run-cheetah-multi-vel/metrics.csv" \
+python3 results/tools/calibrate.py "$R/run-cheetah-multi-vel/metrics.csv" \
   results/calibration/sweep/runs/run-still/metrics.csv 400 > "$OUT/logs/cheetah-multi-vel.txt" || true
-python3 results/calibration/calibrate.py "$R/run-cheetah-multi-direc/metrics.csv" \
+python3 results/tools/calibrate.py "$R/run-cheetah-multi-direc/metrics.csv" \
   results/calibration/cheetah-multi-direc/sweep/runs/run-still/metrics.csv 400 50 \
   > "$OUT/logs/cheetah-multi-direc.txt" || true
 { echo "# The calibration rule at the claim sweeps' keys (issue 14)"

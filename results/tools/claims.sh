@@ -112,8 +112,8 @@ across $M/across-tasks-1x $M/cheetah-multi-vel/reduced $M/cheetah-multi-direc/re
 across $M/across-tasks-4x $M/cheetah-multi-direc/reduced-4x $M/humanoid-multi-direc/reduced-4x \
   -- "${ACROSS[@]}"
 # The project's own studies (results/studies/, older than the claims) and the calibration of the
-# reduced scale (results/calibration/): each folder's page as a claim's. What the scripts beside a
-# folder print goes to DIR/diagnostics.md, which DIR/reading.md links.
+# reduced scale (results/calibration/): each folder's page as a claim's. What the scripts beside
+# this one print about a folder goes to DIR/diagnostics.md, which DIR/reading.md links.
 # study SPEC DIR TITLE REPORT_ARG...: the sweep SPEC (unless --report-only), then DIR's page,
 # `ocean report REPORT_ARG... --out DIR --title TITLE --page` (REPORT_ARG: the run folders, first
 # the sweep whose log the page shows, then ocean report's options).
@@ -162,10 +162,10 @@ cheetah_multi_vel() {
     "$OCEAN" report $S/cheetah_multi_vel/sweep $S/cheetah_multi_vel/rl2/sweep \
     --out $S/cheetah_multi_vel --metric test_return_traj0 --diff ocean,pearl \
     --title "Cheetah-Multi-Vel(-1,3): first eval trajectory (prior global z)"
-  part "## Last 20 iterations, mean over seeds (\`results/studies/point_robot_latents/diag.py\`; traj k = k-th eval trajectory of each test task)" \
-    python3 $S/point_robot_latents/diag.py $S/cheetah_multi_vel/sweep
-  part "## A cheetah standing still (vx = 0, no control cost) on each seed's test tasks (\`standstill.py\`; the agents share each seed's tasks)" \
-    code python3 $S/cheetah_multi_vel/standstill.py $S/cheetah_multi_vel/sweep/runs/agent-pearl_seed-*/tasks.json
+  part "## Last 20 iterations, mean over seeds (\`results/tools/diag.py\`; traj k = k-th eval trajectory of each test task)" \
+    python3 results/tools/diag.py $S/cheetah_multi_vel/sweep
+  part "## A cheetah standing still (vx = 0, no control cost) on each seed's test tasks (\`results/tools/standstill.py\`; the agents share each seed's tasks)" \
+    code python3 results/tools/standstill.py $S/cheetah_multi_vel/sweep/runs/agent-pearl_seed-*/tasks.json
   part "## SAC alone on one task (\`bash results/studies/cheetah_multi_vel/probe.sh\`, \`logs/probe.txt\`: agent pearl, one train task, one update per env step)" \
     code cat $S/cheetah_multi_vel/logs/probe.txt
 }
@@ -206,14 +206,14 @@ latents_diagnostics() {  # DIR PRESET SPEC
   part "## The config: PEARL's point-robot preset with these changes (\`results/tools/preset_diff.py\`)" \
     python3 results/tools/preset_diff.py "$2" results/presets/pearl-point-robot.json
   old_logs "$1"
-  part "## Last 20 iterations, mean over seeds (\`results/studies/point_robot_latents/diag.py\`; traj k = k-th eval trajectory of each test task)" \
-    python3 $S/point_robot_latents/diag.py "$1/sweep"
-  part "## References on the same test tasks (\`results/studies/point_robot_latents/oracle.py\`: straight to the goal, and standing still)" \
-    code python3 $S/point_robot_latents/oracle.py "$1"/sweep/runs/latent-dirichlet_seed-*/tasks.json
+  part "## Last 20 iterations, mean over seeds (\`results/tools/diag.py\`; traj k = k-th eval trajectory of each test task)" \
+    python3 results/tools/diag.py "$1/sweep"
+  part "## References on the same test tasks (\`results/tools/oracle.py\`: straight to the goal, and standing still)" \
+    code python3 results/tools/oracle.py "$1"/sweep/runs/latent-dirichlet_seed-*/tasks.json
   local f
   for f in gaussian categorical dirichlet; do
-    part "## Where seed 0's $f robot ends each eval trajectory (\`ocean eval $1/sweep/runs/latent-${f}_seed-0 --trajectories trajectories/latent-${f}_seed-0.csv\`, then \`results/studies/point_robot_latents/endpoints.py\`)" \
-      python3 $S/point_robot_latents/endpoints.py "$1/trajectories/latent-${f}_seed-0.csv" \
+    part "## Where seed 0's $f robot ends each eval trajectory (\`ocean eval $1/sweep/runs/latent-${f}_seed-0 --trajectories trajectories/latent-${f}_seed-0.csv\`, then \`results/tools/endpoints.py\`)" \
+      python3 results/tools/endpoints.py "$1/trajectories/latent-${f}_seed-0.csv" \
       "$1/sweep/runs/latent-${f}_seed-0/tasks.json"
   done
 }
@@ -240,10 +240,10 @@ latents $S/point_robot_latents/spec_dense.json $S/point_robot_latents/dense \
   "Point robot with Beta(0.2, 0.2) goals, dense reward: Gaussian vs categorical vs Dirichlet global latents (issue 7)"
 # Issue 7: OCEAN and its ablations on the learning test's two-stage point robot; issue 12: RL2.
 two_stage() {
-  part "## Last 20 iterations, mean over seeds (\`results/studies/point_robot_latents/diag.py\`; traj k = k-th eval episode of each test task)" \
-    python3 $S/point_robot_latents/diag.py $S/two_stage_point_robot/sweep
-  part "## References on each seed's test tasks (\`results/studies/point_robot_latents/oracle.py\`: straight to the active goal, knowing the switch; standing still)" \
-    code python3 $S/point_robot_latents/oracle.py $S/two_stage_point_robot/sweep/runs/agent-ocean_seed-*/tasks.json
+  part "## Last 20 iterations, mean over seeds (\`results/tools/diag.py\`; traj k = k-th eval episode of each test task)" \
+    python3 results/tools/diag.py $S/two_stage_point_robot/sweep
+  part "## References on each seed's test tasks (\`results/tools/oracle.py\`: straight to the active goal, knowing the switch; standing still)" \
+    code python3 results/tools/oracle.py $S/two_stage_point_robot/sweep/runs/agent-ocean_seed-*/tasks.json
 }
 two_stage_rl2() {
   old_logs $S/two_stage_point_robot/rl2
@@ -289,12 +289,12 @@ calibration_diagnostics() {  # DIR SPEC N RUN_DIR...
   fi
   part "## Preset \`$preset\` (the oracle's long run; 1x is \`num_iterations=$n\`, 4x four times that)" \
     json "$preset"
-  part "## The rule (\`calibrate.py\`), on the oracle's run (\`logs/calibrate.txt\`)" \
+  part "## The rule (\`results/tools/calibrate.py\`), on the oracle's run (\`logs/calibrate.txt\`)" \
     code cat "$dir/logs/calibrate.txt"
-  part "## Final test returns (\`finals.py\`; \`prefix/oracle-Kx\`: the oracle's run up to K times the budget)" \
-    code python3 results/calibration/finals.py "$@"
+  part "## Final test returns (\`results/tools/finals.py\`; \`prefix/oracle-Kx\`: the oracle's run up to K times the budget)" \
+    code python3 results/tools/finals.py "$@"
   if [[ -f $dir/logs/timing.txt ]]; then
-    part "## Time per run at 1x (\`timing.py\` on short runs of the same keys, \`logs/timing.txt\`)" \
+    part "## Time per run at 1x (\`results/tools/timing.py\` on short runs of the same keys, \`logs/timing.txt\`)" \
       code cat "$dir/logs/timing.txt"
   fi
   local times=("$dir"/logs/*.time)
@@ -321,7 +321,7 @@ calibrate() {
   local spec=results/calibration/$family.json r=$dir/sweep/runs
   $only || "$OCEAN" sweep "$spec" --jobs 1
   mkdir -p "$dir/logs"
-  python3 results/calibration/calibrate.py "$r/run-oracle/metrics.csv" "$r/run-still/metrics.csv" \
+  python3 results/tools/calibrate.py "$r/run-oracle/metrics.csv" "$r/run-still/metrics.csv" \
     "$(key "$r/run-oracle" num_train_steps_per_itr)" ${min_gain:+"$min_gain"} \
     > "$dir/logs/calibrate.txt" || true
   n=$(awk '/^budget/ {print $2}' "$dir/logs/calibrate.txt")
@@ -332,13 +332,13 @@ calibrate() {
   local runs=("$dir/sweep") k
   if [[ -n $n ]]; then
     for k in 4 1; do
-      python3 results/calibration/prefix.py "$r/run-oracle" "$dir/prefix/oracle-${k}x" $((k * n))
+      python3 results/tools/prefix.py "$r/run-oracle" "$dir/prefix/oracle-${k}x" $((k * n))
       runs+=("$dir/prefix/oracle-${k}x")
     done
   fi
   if [[ -n $n && -d $r/run-pearl-timing ]]; then
     for k in pearl-timing ocean-timing; do
-      python3 results/calibration/timing.py "$r/run-$k/timing.csv" "$n" "$(key "$r/run-oracle" eval_every)"
+      python3 results/tools/timing.py "$r/run-$k/timing.csv" "$n" "$(key "$r/run-oracle" eval_every)"
     done > "$dir/logs/timing.txt"
   fi
   if [[ ! -f $dir/logs/binary.txt ]]; then  # named at the first page (a rerun that trains: remove it)
