@@ -364,6 +364,40 @@ calibrate point-robot-dirichlet 5
 calibrate humanoid-multi-direc
 calibrate humanoid-multi-goal
 calibrate cheetah-multi-vel-0-5
+# claim_keys: issue 14's Cheetah-Multi-Vel(-1, 3) and Cheetah-Multi-Direc calibrations drew
+# tasks with replacement and the plain product, their claim sweeps without replacement and the
+# weighted product (the shared keys, chosen later). The sweep results/calibration/claim-keys.json
+# runs each family's oracle (seed 0) again at the claim sweeps' keys, long enough for the rule at
+# and above the budget used, one run at a time; calibrate.py reads it with the family's
+# standing-still run (zero actions, no updates: the keys change nothing in it). Its README is
+# written here, not by `ocean report --page`: with the two families' runs as its only two groups,
+# the page would add a difference and a P(A > B) between two tasks.
+claim_keys() {
+  local dir=results/calibration/claim-keys spec=results/calibration/claim-keys.json f
+  local r=$dir/sweep/runs
+  $only || "$OCEAN" sweep "$spec" --jobs 1
+  mkdir -p "$dir/logs"
+  python3 results/tools/calibrate.py "$r/run-cheetah-multi-vel/metrics.csv" \
+    results/calibration/sweep/runs/run-still/metrics.csv 400 \
+    > "$dir/logs/cheetah-multi-vel.txt" || true
+  python3 results/tools/calibrate.py "$r/run-cheetah-multi-direc/metrics.csv" \
+    results/calibration/cheetah-multi-direc/sweep/runs/run-still/metrics.csv 400 50 \
+    > "$dir/logs/cheetah-multi-direc.txt" || true
+  { echo "# The calibration rule at the claim sweeps' keys (issue 14)"
+    echo
+    echo "Made by \`claim_keys\` in \`bash results/tools/claims.sh\` (\`ocean sweep $spec\`,"
+    echo "one run at a time, one core, then \`results/tools/calibrate.py\`):"
+    echo
+    json "$spec"
+    echo
+    for f in cheetah-multi-vel cheetah-multi-direc; do
+      part "## $f: \`calibrate.py\` on \`sweep/runs/run-$f\`" code cat "$dir/logs/$f.txt"
+    done
+    part "## Machine (\`sweep/sweep_log.txt\`)" code cat "$dir/sweep/sweep_log.txt"
+    if [[ -f $dir/reading.md ]]; then cat "$dir/reading.md"; fi
+  } > "$dir/README.md"
+}
+claim_keys
 { echo "# Compute of the calibration and claim sweeps, issue 22's reruns and issue 23's paper-small runs (\`bash results/tools/claims.sh\`)"
   echo
   echo "Per run: the sum of its collection, training and evaluation seconds (\`timing.csv\`), on this"

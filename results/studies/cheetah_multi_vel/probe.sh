@@ -9,6 +9,9 @@
 # Run from anywhere: bash results/studies/cheetah_multi_vel/probe.sh   (about 2 minutes; the lines also
 # go to results/studies/cheetah_multi_vel/logs/probe.txt, which results/tools/claims.sh puts in
 # its diagnostics.md)
+# A script, not a sweep spec: its runs are scratch probes (runs/, replaced on each call, not kept)
+# whose only product is logs/probe.txt, each run's train return against standing still on its own
+# train task; a sweep would keep three training runs that the study's page never shows.
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 mkdir -p runs
