@@ -3,7 +3,11 @@ same process on the same actions: the single env (ocean_bench.make, one Python c
 floor 0.5) and the vector env of 16 on 2 threads (ocean_bench.make_vec, floor 0.9). C++ and
 Python runs alternate `--repeats` times; the median ratio is checked against the floors.
 
-    PYTHONPATH=build/python python3 python/benchmarks/speed.py [--steps 20000] [--repeats 3]
+    PYTHONPATH=build/python /usr/bin/python3 python/benchmarks/speed.py [--steps 20000] [--repeats 3]
+
+Run it with the interpreter CMake reports (`-- ocean_bench (Python) for ...`, Debian's
+/usr/bin/python3 here, whose NumPy the package was built against): a `python3` earlier on PATH
+may lack NumPy.
 """
 
 import argparse
