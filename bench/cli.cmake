@@ -6,6 +6,9 @@ ocean_add_test(ocean_main_test ocean_main_test.cpp nlohmann_json::nlohmann_json)
 if(OCEAN_BUILD_TESTS)
   add_dependencies(ocean_main_test ocean)
   target_compile_definitions(ocean_main_test PRIVATE OCEAN_BINARY="$<TARGET_FILE:ocean>")
+  if(mujoco_FOUND)  # the binary has the MuJoCo engine (sim/mujoco.cmake)
+    target_compile_definitions(ocean_main_test PRIVATE OCEAN_WITH_MUJOCO)
+  endif()
   # The hostile-input suite (issue 25): each bad command's exit code, first line of stderr, and
   # the folders' bytes unchanged; its Python cases use the package in build/python when built.
   add_test(NAME hostile_input_test

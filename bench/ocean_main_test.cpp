@@ -203,6 +203,29 @@ TEST(OceanMain, CheckRunsTheEnvCheckerOnAFamilysTasks) {
   EXPECT_EQ(run_ocean("check").exit_code, 2);
 }
 
+TEST(OceanMain, BenchRolloutPhysicsPrintsEachEngineBesideTheDefault) {
+#ifdef OCEAN_WITH_MUJOCO
+  const Result r = run_ocean("bench rollout --physics mujoco --steps 40");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  for (const char* robot : {"cheetah", "humanoid"}) {
+    for (const char* threads : {", 1 thread:", ", 2 threads:"}) {
+      const size_t at = r.out.find(threads, r.out.find(robot));
+      ASSERT_NE(at, std::string::npos) << robot << threads << "\n" << r.out;
+      const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+      EXPECT_NE(line.find(" mujoco "), std::string::npos) << line;
+      // MuJoCo's rate as a ratio of the robot's default engine's
+      EXPECT_TRUE(line.find("x box2d)") != std::string::npos ||
+                  line.find("x bullet)") != std::string::npos)
+          << line;
+    }
+  }
+#endif
+  const fs::path dir = scratch("bench_physics");
+  const auto [code, line] = run_error("bench rollout --physics unicorn --steps 40", dir);
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(line, "ocean bench rollout: unknown physics 'unicorn' (box2d, bullet, mujoco)");
+}
+
 TEST(OceanMain, UnknownRobotIsAUsageError) {
   const Result result = run_ocean("describe unicorn");
   EXPECT_EQ(result.exit_code, 2);

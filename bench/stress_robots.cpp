@@ -1,7 +1,9 @@
-// stress_robots [STEPS]: every robot (through its task env: clipping, the non-finite check)
-// under random and extreme actions for STEPS steps each (default 1e6), checking that every
-// observation and reward stays finite; and that NaN, +inf and -inf actions are rejected by name.
-// Prints one row per robot. A benchmark-style program (bench/README: Reliability), not a test.
+// stress_robots [STEPS]: every robot (through its task env: clipping, the non-finite check), on
+// each of its engines this build has, under random and extreme actions for STEPS steps each
+// (default 1e6), checking that every observation and reward stays finite and that no step throws
+// (MuJoCo's divergence check); and that NaN, +inf and -inf actions are rejected by name.
+// Prints one row per robot and engine. A benchmark-style program (bench/README: Reliability),
+// not a test.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "agents/nn/rng.h"
+#include "tasks/physics.h"
 #include "tasks/registry.h"
 
 namespace {
@@ -23,15 +26,16 @@ const char* const kModeNames[] = {"uniform in [-1,1]", "random corners (+-1)",
 
 struct Row {
   long steps = 0, episodes = 0, non_finite = 0;
+  std::string diverged;  // the first error a step threw, if any
   long by_mode[int(Mode::kCount)] = {};
   double max_abs_obs = 0;
   std::string rejected;  // the error each non-finite action gave, "; "-joined
   double seconds = 0;
 };
 
-Row stress(const char* family, long steps) {
+Row stress(const char* family, const nlohmann::json& params, long steps) {
   using ocean::tasks::make_family;
-  const auto f = make_family(family);
+  const auto f = make_family(family, params);
   const auto set = f->sample_tasks(0);
   const auto env = f->make_env(set.train[0]);
   const ocean::tasks::EnvDims d = f->dims();
@@ -61,7 +65,16 @@ Row stress(const char* family, long steps) {
         default: act[i] = (t % 2 ? 1.f : -1.f) * held[i]; break;
       }
     }
-    const ocean::tasks::StepResult s = env->step(act.data(), obs.data());
+    ocean::tasks::StepResult s;
+    try {
+      s = env->step(act.data(), obs.data());
+    } catch (const std::runtime_error& e) {  // a diverged engine: a failure, then a new episode
+      if (row.diverged.empty()) row.diverged = e.what();
+      ++row.non_finite;
+      ++row.steps;
+      running = false;
+      continue;
+    }
     bool finite = std::isfinite(s.reward) && std::isfinite(s.shaped_reward);
     for (float o : obs) {
       finite = finite && std::isfinite(o);
@@ -100,12 +113,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   int failures = 0;
-  std::printf("%-22s %9s %8s %10s %12s %9s\n", "robot (task family)", "steps", "episodes",
-              "non-finite", "max |obs|", "steps/s");
-  for (const char* family : {"point-robot", "cheetah-multi-vel", "humanoid-multi-direc"}) {
-    const Row r = stress(family, steps);
-    std::printf("%-22s %9ld %8ld %10ld %12.4g %9.0f\n", family, r.steps, r.episodes, r.non_finite,
-                r.max_abs_obs, double(r.steps) / r.seconds);
+  std::printf("%-31s %9s %8s %10s %12s %9s\n", "robot (task family, engine)", "steps",
+              "episodes", "non-finite", "max |obs|", "steps/s");
+  struct Robot {
+    const char* family;
+    const char* physics;  // nullptr: the family's default engine
+  };
+  std::vector<Robot> robots = {
+      {"point-robot", nullptr}, {"cheetah-multi-vel", nullptr}, {"humanoid-multi-direc", nullptr}};
+  if (ocean::tasks::mujoco_available()) {
+    robots.push_back({"cheetah-multi-vel", "mujoco"});
+    robots.push_back({"humanoid-multi-direc", "mujoco"});
+  }
+  for (const Robot& robot : robots) {
+    nlohmann::json params = nlohmann::json::object();
+    if (robot.physics != nullptr) params["physics"] = robot.physics;
+    const Row r = stress(robot.family, params, steps);
+    const std::string name = std::string(robot.family) +
+                             (robot.physics ? std::string(", ") + robot.physics : std::string());
+    std::printf("%-31s %9ld %8ld %10ld %12.4g %9.0f\n", name.c_str(), r.steps, r.episodes,
+                r.non_finite, r.max_abs_obs, double(r.steps) / r.seconds);
+    if (!r.diverged.empty()) std::printf("  first divergence: %s\n", r.diverged.c_str());
     std::printf("  episodes by mode:");
     for (int m = 0; m < int(Mode::kCount); ++m)
       std::printf("%s %s %ld", m ? "," : "", kModeNames[m], r.by_mode[m]);

@@ -202,6 +202,25 @@ TEST(MjHumanoid, SameActionsGiveBitIdenticalStatesWhateverCameBefore) {
   EXPECT_EQ(trajectory(b, kHumanoidQpos, kHumanoidQvel, kHumanoidJoints, 0.4, 100, 3), first);
 }
 
+TEST(MjHumanoid, ADivergedStateThrowsInsteadOfMuJoCosSilentReset) {
+  MjHumanoid sim(humanoid());
+  std::array<double, kHumanoidQpos> qpos = humanoid_init_qpos(humanoid_model());
+  std::array<double, kHumanoidQvel> qvel{};
+  const std::vector<double> zero(kHumanoidJoints, 0.0);
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), 1e11}) {
+    qvel[8] = bad;  // a hip's angular speed
+    sim.reset(qpos.data(), qvel.data());
+    EXPECT_THROW(sim.step(zero.data()), std::runtime_error);
+    EXPECT_THROW(sim.step(zero.data()), std::runtime_error);  // until a reset
+  }
+  qvel[8] = 0;
+  sim.reset(qpos.data(), qvel.data());
+  EXPECT_NO_THROW(sim.step(zero.data()));
+  double q[kHumanoidQpos];
+  sim.get_qpos(q);
+  for (double x : q) EXPECT_TRUE(std::isfinite(x));
+}
+
 TEST(MjCompiled, BadTextIsAnErrorWithMuJoCosMessage) {
   try {
     MjCompiled bad("<mujoco><worldbody><geom type=\"nonsense\"/></worldbody></mujoco>");

@@ -50,6 +50,10 @@ int ParamReader::integer(const std::string& key, int fallback, int lo, int hi) {
   return x;
 }
 
+void ParamReader::offer(const std::string& key, std::vector<std::string> values) {
+  choices_[key] = std::move(values);
+}
+
 bool ParamReader::boolean(const std::string& key, bool fallback) {
   bool x = fallback;
   if (params_.contains(key)) {
@@ -93,6 +97,7 @@ StageParams read_stages(ParamReader& reader, const StageParams& defaults, int ma
   if (!(p.jitter < limit)) {
     reader.fail("jitter", "must be below max_steps / (2 * stages) = " + std::to_string(limit));
   }
+  reader.offer("switch_times", {"per-task", "per-episode"});
   if (reader.has("switch_times")) {
     const nlohmann::json v = reader.value("switch_times", "per-task");
     if (v != "per-task" && v != "per-episode")
@@ -106,6 +111,7 @@ Family::Family(std::string name, const ParamReader& reader, CommonParams common,
                int goal_dim)
     : name_(std::move(name)),
       params_(reader.resolved()),
+      choices_(reader.choices()),
       common_(common),
       dims_(dims),
       goal_dim_(goal_dim) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "tasks/env.h"
 #include "tasks/task.h"
@@ -31,6 +32,9 @@ class ParamReader {
   bool has(const std::string& key) const { return params_.contains(key); }
   // The raw JSON value of a key, or `fallback` when absent, for a family to check itself.
   nlohmann::json value(const std::string& key, const nlohmann::json& fallback);
+  // Declares a key recorded only when given (so older task sets read back unchanged) that takes
+  // one of `values`, the first being the default: listed by choices(), not by resolved().
+  void offer(const std::string& key, std::vector<std::string> values);
 
   // Throws std::invalid_argument naming the family, the key and why.
   [[noreturn]] void fail(const std::string& key, const std::string& why) const;
@@ -40,11 +44,14 @@ class ParamReader {
 
   // Every key read with the value used (defaults filled in).
   const nlohmann::json& resolved() const { return resolved_; }
+  // Every offered key with its values, the default first.
+  const nlohmann::json& choices() const { return choices_; }
 
  private:
   std::string family_;
   nlohmann::json params_;
   nlohmann::json resolved_ = nlohmann::json::object();
+  nlohmann::json choices_ = nlohmann::json::object();
 };
 
 // The parameters every family has.
@@ -84,6 +91,9 @@ class Family {
   const std::string& name() const { return name_; }
   // Every parameter with the value in use, as JSON; copied into each task it samples.
   const nlohmann::json& params() const { return params_; }
+  // The keys it takes that are recorded only when given (switch_times, physics), each with its
+  // values, the default first (ParamReader::offer).
+  const nlohmann::json& choices() const { return choices_; }
   // The parameters every family has.
   const CommonParams& common() const { return common_; }
   // Sizes and time limit of its envs.
@@ -115,6 +125,7 @@ class Family {
  private:
   std::string name_;
   nlohmann::json params_;
+  nlohmann::json choices_;
   CommonParams common_;
   EnvDims dims_;
   int goal_dim_;

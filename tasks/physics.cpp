@@ -27,6 +27,9 @@ bool mujoco_available() {
 Physics read_physics(ParamReader& reader, const nlohmann::json& params,
                      std::initializer_list<Physics> allowed) {
   const Physics fallback = *allowed.begin();
+  std::vector<std::string> names;
+  for (Physics p : allowed) names.emplace_back(physics_name(p));
+  reader.offer("physics", std::move(names));
   // ParamReader records every key it reads: read this one only when given.
   if (!params.is_object() || !params.contains("physics")) return fallback;
   const nlohmann::json v = reader.value("physics", std::string(physics_name(fallback)));

@@ -120,7 +120,8 @@ nlohmann::json task_table() {
                      {"train_tasks", family->common().train_tasks},
                      {"test_tasks", family->common().test_tasks},
                      {"description", e.description},
-                     {"params", params}});
+                     {"params", params},
+                     {"choices", family->choices()}});
   }
   return table;
 }
@@ -140,13 +141,18 @@ std::string format_task_table() {
         << row["act_dim"].get<int>() << std::setw(7) << row["max_steps"].get<int>() << std::setw(8)
         << row["stages"].get<int>() << std::setw(7) << row["train_tasks"].get<int>() << std::setw(6)
         << row["test_tasks"].get<int>() << "  " << row["description"].get<std::string>() << "\n";
-    // Its parameters with their defaults (task_params keys); a multi-stage family also takes
-    // switch_times, recorded only when given (StageParams).
+    // Its parameters with their defaults (task_params keys), then the keys recorded only when
+    // given (Family::choices) with their values, the default first.
     std::string params;
     for (const auto& [key, value] : row["params"].items())
       params += (params.empty() ? "" : " ") + key + "=" + value.dump();
-    if (row["params"].contains("jitter") && !row["params"].contains("switch_times"))
-      params += " switch_times=\"per-task\"|\"per-episode\"";
+    for (const auto& [key, values] : row["choices"].items()) {
+      params += " " + key + "=";
+      for (size_t i = 0; i < values.size(); ++i) {
+        if (i > 0) params += "|";
+        params += values[i].dump();
+      }
+    }
     out << std::string(static_cast<size_t>(width) + 2, ' ') << "  " << params << "\n";
   }
   return out.str();

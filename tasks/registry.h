@@ -38,10 +38,11 @@ std::unique_ptr<Family> make_family(std::string_view name,
 std::unique_ptr<Env> make_env(const Task& task);
 
 // One row per family at its default parameters: name, obs_dim, act_dim, max_steps, stages,
-// train_tasks, test_tasks, description and params.
+// train_tasks, test_tasks, description, params and choices (Family::choices).
 nlohmann::json task_table();
 
-// task_table() as aligned plain text, one line per family, for the terminal.
+// task_table() as aligned plain text, two lines per family (its sizes, then its parameters and
+// choices with their defaults), for the terminal.
 std::string format_task_table();
 
 }  // namespace ocean::tasks

@@ -138,6 +138,20 @@ TEST(Registry, TaskTable) {
   EXPECT_NE(text.find("train_tasks=50"), std::string::npos) << text;
   EXPECT_NE(text.find("jitter=25.0"), std::string::npos) << text;
   EXPECT_NE(text.find("switch_times=\"per-task\"|\"per-episode\""), std::string::npos) << text;
+  // The keys recorded only when given, with their values (the default first), per family.
+  for (const auto& row : table) {
+    const nlohmann::json& choices = row["choices"];
+    EXPECT_EQ(choices.contains("switch_times"), row["params"].contains("jitter")) << row["name"];
+    const std::string name = row["name"];
+    if (name.rfind("cheetah-", 0) == 0)
+      EXPECT_EQ(choices["physics"], nlohmann::json({"box2d", "mujoco"})) << name;
+    else if (name.rfind("humanoid-", 0) == 0)
+      EXPECT_EQ(choices["physics"], nlohmann::json({"bullet", "mujoco"})) << name;
+    else
+      EXPECT_FALSE(choices.contains("physics")) << name;
+  }
+  EXPECT_NE(text.find("physics=\"box2d\"|\"mujoco\""), std::string::npos) << text;
+  EXPECT_NE(text.find("physics=\"bullet\"|\"mujoco\""), std::string::npos) << text;
 }
 
 }  // namespace

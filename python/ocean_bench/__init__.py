@@ -125,7 +125,9 @@ class _Seeds:
 
 def families():
     """Every task family at its default parameters: name, obs_dim, act_dim, max_steps, stages,
-    train_tasks, test_tasks, description and params (as `ocean tasks` lists them)."""
+    train_tasks, test_tasks, description, params and choices: the keys recorded only when given
+    (switch_times, physics), each with its values, the default first (as `ocean tasks` lists
+    them)."""
     return json.loads(_core.task_table())
 
 

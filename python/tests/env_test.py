@@ -45,6 +45,10 @@ class EnvTest(unittest.TestCase):
             self.assertEqual(env.action_space.shape, (rows[name]["act_dim"],))
             self.assertEqual(env.max_episode_steps, rows[name]["max_steps"])
             self.assertEqual(env.params, rows[name]["params"])
+        # The keys recorded only when given, with their values, the default first.
+        self.assertEqual(rows["cheetah-vel"]["choices"]["physics"], ["box2d", "mujoco"])
+        self.assertEqual(rows["point-robot"]["choices"], {})
+        self.assertEqual(rows[FAMILY]["choices"]["switch_times"], ["per-task", "per-episode"])
 
     def test_spaces(self):
         env = ocean_bench.make(FAMILY)
