@@ -35,12 +35,14 @@ const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
 const char* const kUsage =
     "usage: ocean report SWEEP_DIR|RUN_DIR|FOLDER_OF_RUNS... [--metric test_return] [--by k1,k2]\n"
     "                    [--diff GROUP_A,GROUP_B] [--out DIR] [--title TEXT] [--lines G1,G2]\n"
+    "                    [--curves G1,G2]\n"
     "                    [--claim A>B|A=B ...] [--page [--spec SPEC.json]] [--across KEY]\n"
     "  groups runs by sweep axes or config keys (default: the sweep's axes but seed, else agent);\n"
     "  writes DIR/METRIC.md, DIR/METRIC.json (the same numbers) and DIR/METRIC.svg (+ .png with\n"
     "  rsvg-convert; DIR: beside the first path) and prints the Markdown. --lines: groups drawn\n"
-    "  as dashed lines at their final value (a baseline's converged value); standing still\n"
-    "  (zero-action) always is; with zero-action and sac-oracle groups the table says each\n"
+    "  as dashed lines at their final value (a baseline's converged value); the references,\n"
+    "  standing still (zero-action) and the oracle (sac-oracle), are unless --curves names\n"
+    "  them; with zero-action and sac-oracle groups the table says each\n"
     "  group's gain over standing still and the fraction of the oracle's gain it closes.\n"
     "  --claim (repeatable; B may be best(X,Y)): a verdict from the interval of P(A > B);\n"
     "  pending while a run of A or B has not reached its num_iterations.\n"
@@ -879,13 +881,17 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
   double lx0 = INFINITY, lx1 = -INFINITY;  // the lines' own x range, used if there is no curve
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const ReportGroup& g = groups[gi];
-    const bool named =
-        std::find(options.lines.begin(), options.lines.end(), g.name) != options.lines.end();
-    const bool standing_still =  // every standing-still group (one per task or mode, say)
-        !g.runs.empty() && std::all_of(g.runs.begin(), g.runs.end(), [](const ReportRun* r) {
-          return r->config.value("agent", "") == "zero-action";
-        });
-    if ((named || standing_still) && all_finite(g.final_values)) {
+    const auto all_agent = [&](const char* agent) {  // e.g. one standing-still group per task
+      return !g.runs.empty() && std::all_of(g.runs.begin(), g.runs.end(), [&](const ReportRun* r) {
+        return r->config.value("agent", "") == agent;
+      });
+    };
+    const auto listed = [&](const std::vector<std::string>& list) {
+      return std::find(list.begin(), list.end(), g.name) != list.end();
+    };
+    const bool reference =
+        (all_agent("zero-action") || all_agent("sac-oracle")) && !listed(options.curves);
+    if ((listed(options.lines) || reference) && all_finite(g.final_values)) {
       as_line[gi] = 1;
       line_y[gi] = mean(g.final_values);
       line_ci[gi] = bootstrap_mean(g.final_values, kLevel, kCurveResamples, line_rng);
@@ -1024,7 +1030,8 @@ int report_command(std::span<char*> args) {
     if (a.starts_with("--")) {
       if (i + 1 >= args.size() ||
           (a != "--metric" && a != "--by" && a != "--diff" && a != "--out" && a != "--title" &&
-           a != "--lines" && a != "--claim" && a != "--spec" && a != "--across")) {
+           a != "--lines" && a != "--curves" && a != "--claim" && a != "--spec" &&
+           a != "--across")) {
         std::fprintf(stderr, "ocean report: unknown or incomplete flag '%s'\n%s", args[i], kUsage);
         return kUsageError;
       }
@@ -1035,6 +1042,7 @@ int report_command(std::span<char*> args) {
       if (a == "--out") out = v;
       if (a == "--title") options.title = v;
       if (a == "--lines") options.lines = split(v);
+      if (a == "--curves") options.curves = split(v);
       if (a == "--claim") options.claims.push_back(v);
       if (a == "--spec") spec = v;
       if (a == "--across") across = v;
@@ -1047,11 +1055,13 @@ int report_command(std::span<char*> args) {
     std::fputs(kUsage, stderr);
     return kUsageError;
   }
-  if (!across.empty() && (page || !options.diff.empty() || !options.lines.empty())) {
+  if (!across.empty() &&
+      (page || !options.diff.empty() || !options.lines.empty() || !options.curves.empty())) {
     std::fprintf(stderr, "ocean report: --across makes a table over tasks only; --%s is per task\n",
-                 page                    ? "page"
-                 : !options.diff.empty() ? "diff"
-                                         : "lines");
+                 page                     ? "page"
+                 : !options.diff.empty()  ? "diff"
+                 : !options.lines.empty() ? "lines"
+                                          : "curves");
     return kUsageError;
   }
   try {

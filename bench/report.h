@@ -43,9 +43,11 @@ struct ReportOptions {
   std::vector<std::string> diff;       // two group names: their difference (default: the only two)
   std::string title;                   // the plot's title (default: the metric)
   // Groups drawn as horizontal lines at their mean final value (dashed, with its interval as a
-  // band) instead of curves: a baseline's converged value beside the curves. Standing still
-  // (groups whose runs are all agent zero-action) is always drawn so.
+  // band) instead of curves: a baseline's converged value beside the curves. The references
+  // (groups whose runs are all agent zero-action, standing still, or all sac-oracle) are drawn
+  // so unless named in `curves`.
   std::vector<std::string> lines;
+  std::vector<std::string> curves;  // reference groups drawn as curves (e.g. the oracle's)
   // Claims to judge, each "A>B" (A above B) or "A=B" (about equal); B may be "best(X,Y,...)",
   // the one of X, Y, ... with the highest mean final value.
   std::vector<std::string> claims;

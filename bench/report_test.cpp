@@ -233,25 +233,24 @@ TEST(Report, ReferencesAreLinesAndColumns) {
     }
   }
   const std::string svg = report_svg(groups, options);
-  size_t references = 0, curves = 0;
-  for (size_t at = svg.find("class=\"reference\""); at != std::string::npos;
-       at = svg.find("class=\"reference\"", at + 1))
-    ++references;
-  for (size_t at = svg.find("class=\"mean\""); at != std::string::npos;
-       at = svg.find("class=\"mean\"", at + 1))
-    ++curves;
-  EXPECT_EQ(references, 2u);  // zero-action (one iteration) and rl2
-  // Two standing-still groups (grouped by seed here): both are lines.
+  const auto count = [](const std::string& text, const std::string& what) {
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(svg, "class=\"reference\""), 3u);  // zero-action (one iteration), oracle, rl2
+  EXPECT_EQ(count(svg, "class=\"mean\""), 1u);       // pearl
+  // Two standing-still groups (grouped by seed here): both are lines, and so are the oracle's.
   ReportOptions by_seed = options;
   by_seed.by = {"agent", "seed"};
   by_seed.lines.clear();
-  const std::string svg2 = report_svg(group_runs(runs, by_seed), by_seed);
-  size_t lines2 = 0;
-  for (size_t at = svg2.find("class=\"reference\""); at != std::string::npos;
-       at = svg2.find("class=\"reference\"", at + 1))
-    ++lines2;
-  EXPECT_EQ(lines2, 2u);
-  EXPECT_EQ(curves, 2u);  // the oracle and pearl
+  EXPECT_EQ(count(report_svg(group_runs(runs, by_seed), by_seed), "class=\"reference\""), 4u);
+  // --curves draws a reference as a curve.
+  ReportOptions oracle_curve = options;
+  oracle_curve.curves = {"sac-oracle"};
+  const std::string svg3 = report_svg(groups, oracle_curve);
+  EXPECT_EQ(count(svg3, "class=\"reference\""), 2u);
+  EXPECT_EQ(count(svg3, "class=\"mean\""), 2u);
   EXPECT_NE(svg.find("rl2 (2 seeds, final 30.00)"), std::string::npos) << svg;
   // Claims: a verdict each, read off P(A > B); best(...) picks the higher mean final.
   options.claims = {"pearl>rl2", "pearl=rl2", "sac-oracle>best(rl2,pearl)", "rl2>pearl"};
