@@ -28,15 +28,27 @@ for c in json.load(open(sys.argv[1])):
     "$1/verdicts.json" "$1"
 }
 # claim DIR TITLE CLAIM...: the sweep DIR/spec.json (unless --report-only), then its page
-# (BY=k1,k2 groups the runs by those keys instead of by agent).
+# (BY=k1,k2 groups the runs by those keys instead of by agent; CURVES=G1,G2 draws those
+# reference groups as curves instead of lines).
 claim() {
   local dir=$1 title=$2
   shift 2
   local args=()
   for c in "$@"; do args+=(--claim "$c"); done
   $only || "$OCEAN" sweep "$dir/spec.json" --jobs "${JOBS:-2}"
-  "$OCEAN" report "$dir/sweep" --out "$dir" ${BY:+--by "$BY"} --title "$title" "${args[@]}" \
+  "$OCEAN" report "$dir/sweep" --out "$dir" ${BY:+--by "$BY"} ${CURVES:+--curves "$CURVES"} \
+    --title "$title" "${args[@]}" \
     --page >/dev/null
+  verdicts "$dir"
+}
+# study SPEC DIR TITLE REPORT_ARG...: the sweep SPEC (unless --report-only), then DIR's page,
+# `ocean report REPORT_ARG... --out DIR --title TITLE --page` (REPORT_ARG: the run folders, first
+# the sweep whose log the page shows, then ocean report's options).
+study() {
+  local spec=$1 dir=$2 title=$3
+  shift 3
+  $only || "$OCEAN" sweep "$spec" --jobs "${JOBS:-2}"
+  "$OCEAN" report "$@" --out "$dir" --title "$title" --page --spec "$spec" >/dev/null
   verdicts "$dir"
 }
 MAIN=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
@@ -79,15 +91,21 @@ claim results/studies/switch_times/cheetah-multi-vel \
   "Cheetah-Multi-Vel(-1, 3), switch times per episode, 1x budget (65 its, 26,000 updates)" \
   'ocean>pearl'
 # Issue 27: the same task on Box2D and on MuJoCo (results/studies/physics/).
-BY=arm claim results/studies/physics \
+BY=arm CURVES=oracle-box2d,oracle-mujoco claim results/studies/physics \
   "Cheetah-Multi-Direc at the 4x keys on Box2D and MuJoCo (issue 27)" \
-  'oracle-box2d=oracle-mujoco' 'ocean-mujoco>pearl-mujoco'
+  'oracle-box2d=oracle-mujoco' 'ocean-mujoco>pearl-mujoco' 'ocean-box2d>pearl-box2d' \
+  'still-box2d=still-mujoco'
 # Issue 23: the paper's own training protocol with small networks (presets/paper-small/).
 claim results/paper/cheetah_fwd_back/small \
   "Cheetah-Fwd-Back, the paper protocol with small networks (paper-small): test return" 'ocean=pearl'
-claim results/paper/main_figure/cheetah-multi-direc/small \
-  "Cheetah-Multi-Direc, the paper protocol with small networks (paper-small): test return" \
-  'ocean>pearl' 'ocean>stochastic-pearl'
+# RL2 at its own budget (ProMP's settings, 50.1M env steps) as a dashed line at its final value,
+# as the paper draws the on-policy baselines.
+MD=results/paper/main_figure/cheetah-multi-direc
+$only || "$OCEAN" sweep $MD/rl2/spec.json --jobs "${JOBS:-2}"
+study $MD/small/spec.json $MD/small \
+  "Cheetah-Multi-Direc, the paper protocol with small networks (paper-small; RL2 at its own budget, dashed): test return" \
+  $MD/small/sweep $MD/rl2/sweep --lines rl2 \
+  --claim 'ocean>pearl' --claim 'ocean>stochastic-pearl' --claim 'ocean>rl2'
 # across OUT DIR... -- CLAIM...: a claim's tasks together (`ocean report --across task`): each
 # task's final values normalised between its standing still and its oracle, the IQM pooled over
 # the tasks and P(A > B) averaged over them, with stratified intervals; OUT/test_return-across-task.md.
@@ -114,16 +132,6 @@ across $M/across-tasks-4x $M/cheetah-multi-direc/reduced-4x $M/humanoid-multi-di
 # The project's own studies (results/studies/, older than the claims) and the calibration of the
 # reduced scale (results/calibration/): each folder's page as a claim's. What the scripts beside
 # this one print about a folder goes to DIR/diagnostics.md, which DIR/reading.md links.
-# study SPEC DIR TITLE REPORT_ARG...: the sweep SPEC (unless --report-only), then DIR's page,
-# `ocean report REPORT_ARG... --out DIR --title TITLE --page` (REPORT_ARG: the run folders, first
-# the sweep whose log the page shows, then ocean report's options).
-study() {
-  local spec=$1 dir=$2 title=$3
-  shift 3
-  $only || "$OCEAN" sweep "$spec" --jobs "${JOBS:-2}"
-  "$OCEAN" report "$@" --out "$dir" --title "$title" --page --spec "$spec" >/dev/null
-  verdicts "$dir"
-}
 # diagnose DIR COMMAND...: COMMAND's Markdown as DIR/diagnostics.md (to a temporary file, then
 # moved, so that a failing script never leaves half a file).
 diagnose() {
