@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -71,7 +72,12 @@ FolderLock::FolderLock(const std::string& dir, const std::string& file, const st
   const std::string path = (fs::path(dir) / file).string();
   fd_ = open(path.c_str(), O_RDWR | O_CREAT | (inherited_by_children ? 0 : O_CLOEXEC), 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
-  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  int locked = flock(fd_, LOCK_EX | LOCK_NB);
+  for (int retry = 0; locked != 0 && errno == EWOULDBLOCK && retry < 5; ++retry) {
+    usleep(20000);  // a folder_lock_holder probe holds a shared lock for microseconds
+    locked = flock(fd_, LOCK_EX | LOCK_NB);
+  }
+  if (locked != 0) {
     const int error = errno;
     char buf[32] = {};
     const ssize_t n = pread(fd_, buf, sizeof buf - 1, 0);
@@ -92,6 +98,23 @@ FolderLock::FolderLock(const std::string& dir, const std::string& file, const st
     fd_ = -1;
     throw std::runtime_error(path + ": cannot write (" + std::strerror(error) + ")");
   }
+}
+
+long folder_lock_holder(const std::string& dir, const std::string& file) {
+  const std::string path = (fs::path(dir) / file).string();
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  long holder = 0;
+  if (flock(fd, LOCK_SH | LOCK_NB) == 0) {
+    flock(fd, LOCK_UN);
+  } else if (errno == EWOULDBLOCK) {
+    char buf[32] = {};
+    const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+    holder = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
+    if (holder <= 0) holder = -1;
+  }
+  close(fd);
+  return holder;
 }
 
 FolderLock::~FolderLock() {

@@ -49,6 +49,12 @@ class FolderLock {
   int fd_ = -1;
 };
 
+/// Whether a process holds the FolderLock `dir`/`file` now: the pid recorded in the file, -1 when
+/// it is held but records none, 0 when it is free or there is no such file. Reads only (the file
+/// is opened read-only, never created); its probe, a shared flock of a few microseconds, is why
+/// FolderLock retries briefly before it refuses.
+long folder_lock_holder(const std::string& dir, const std::string& file);
+
 /// The lock of a run folder, RUN_DIR/run.lock, taken by every command that writes a run
 /// (`ocean train`, `ocean resume`, `ocean sweep run`).
 class RunLock : public FolderLock {

@@ -283,10 +283,16 @@ int run_local(const Sweep& sweep, int jobs, std::ostream& progress) {
   std::vector<size_t> todo;
   size_t done = 0;
   for (size_t i = 0; i < sweep.runs.size(); ++i) {
-    if (is_done(run_dir(sweep, sweep.runs[i])))
+    const fs::path dir = run_dir(sweep, sweep.runs[i]);
+    if (is_done(dir)) {
       ++done;
-    else
+    } else if (const long holder = folder_lock_holder(dir.string(), "run.lock"); holder != 0) {
+      progress << sweep.runs[i].name << ": left to "
+               << (holder > 0 ? "pid " + std::to_string(holder) : "another process")
+               << ", which holds its run.lock" << std::endl;
+    } else {
       todo.push_back(i);
+    }
   }
   const size_t skipped = done;
   std::map<pid_t, size_t> running;
@@ -863,7 +869,13 @@ std::vector<RunStatus> sweep_status(const Sweep& sweep) {
     } else if (s.note.empty()) {
       std::ifstream pid_file(dir / "pid");
       pid_t pid = 0;
-      if (pid_file >> pid && pid > 0 && kill(pid, 0) == 0) {
+      if (const long holder = folder_lock_holder(dir.string(), "run.lock"); holder != 0) {
+        // a run started by `ocean sweep run` (a Slurm task, another shell) or `ocean resume`
+        s.state = RunStatus::State::kRunning;
+        s.active = true;
+        s.note = holder > 0 ? "pid " + std::to_string(holder) + " holds its run.lock"
+                            : "its run.lock is held";
+      } else if (pid_file >> pid && pid > 0 && kill(pid, 0) == 0) {
         s.state = RunStatus::State::kRunning;
         s.active = true;
         s.note = "pid " + std::to_string(pid);

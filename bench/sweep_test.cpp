@@ -466,6 +466,42 @@ TEST(RunLock, ASecondWriterOnARunIsRefusedNamingThePid) {
   EXPECT_EQ(read_metrics_csv((run / "metrics.csv").string()).size(), 3u);
 }
 
+// `ocean sweep status` reads a run whose run.lock another writer holds (`ocean sweep run` in
+// another shell, or a Slurm task the queue does not show) as running and names the holder's pid,
+// instead of "killed"; the probe writes nothing, and once the lock is free the run is not running.
+TEST(SweepStatus, ARunWhoseRunLockIsHeldIsRunning) {
+  const fs::path dir = fresh_dir("status_lock");
+  const fs::path run = finished_run(dir);
+  set_num_iterations(run, 3);  // no longer done
+  const Sweep s = open_sweep((dir / "sweep").string());
+  auto first = [&] { return sweep_status(s).at(0); };
+  EXPECT_NE(first().state, RunStatus::State::kRunning);
+  {
+    const RunLock held(run.string());
+    const RunStatus r = first();
+    EXPECT_EQ(r.state, RunStatus::State::kRunning);
+    EXPECT_TRUE(r.active);
+    EXPECT_EQ(r.note, "pid " + std::to_string(getpid()) + " holds its run.lock");
+    EXPECT_EQ(slurp(run / "run.lock"), std::to_string(getpid()) + "\n");
+    // A local sweep that would extend the run to 3 iterations leaves it to the holder.
+    const fs::path spec =
+        write_spec(dir, R"("axes": {"seed": [1]}, "overrides": {"num_iterations": 3})");
+    const std::string command = std::string(OCEAN_BINARY) + " sweep '" + spec.string() + "' > '" +
+                                (dir / "out.txt").string() + "' 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    EXPECT_NE(
+        slurp(dir / "out.txt")
+            .find("seed-1: left to pid " + std::to_string(getpid()) + ", which holds its run.lock"),
+        std::string::npos)
+        << slurp(dir / "out.txt");
+    EXPECT_EQ(read_metrics_csv((run / "metrics.csv").string()).size(), 2u);
+  }
+  EXPECT_NE(first().state, RunStatus::State::kRunning);
+  EXPECT_EQ(folder_lock_holder(run.string(), "run.lock"), 0);
+  EXPECT_EQ(folder_lock_holder(run.string(), "none.lock"), 0);
+  EXPECT_FALSE(fs::exists(run / "none.lock"));  // read only: nothing created
+}
+
 // A run folder with logged iterations but no checkpoint (lost with the machine it ran on)
 // starts again from its config; what it had logged is moved to previous-1/, byte for byte, and
 // a second such start uses previous-2/.
