@@ -98,6 +98,12 @@ BY=arm CURVES=oracle-box2d,oracle-mujoco claim results/studies/physics \
 # Issue 23: the paper's own training protocol with small networks (presets/paper-small/).
 claim results/paper/cheetah_fwd_back/small \
   "Cheetah-Fwd-Back, the paper protocol with small networks (paper-small): test return" 'ocean=pearl'
+# Why OCEAN starts late on Fwd-Back paper-small: PEARL with OCEAN's Dirichlet global latent,
+# beside that folder's runs (results/studies/late_start/reading.md reads the start iterations).
+FB=results/paper/cheetah_fwd_back/small
+study results/studies/late_start/spec.json results/studies/late_start \
+  "PEARL with OCEAN's Dirichlet global latent on Cheetah-Fwd-Back paper-small (the late start)" \
+  results/studies/late_start/sweep $FB/sweep --claim 'pearl-dirichlet=pearl'
 # RL2 at its own budget (ProMP's settings, 50.1M env steps) as a dashed line at its final value,
 # as the paper draws the on-policy baselines.
 MD=results/paper/main_figure/cheetah-multi-direc
