@@ -22,6 +22,7 @@
 #include "bench/run_folder.h"
 #include "bench/sweep.h"
 #include "bench/trainer.h"
+#include "bench/version.h"
 #include "sim/half_cheetah.h"
 #include "sim/humanoid.h"
 #include "sim/point_robot.h"
@@ -460,12 +461,17 @@ void print_usage(std::FILE* out) {
                  command.name.data(), static_cast<int>(command.usage.size()), command.usage.data(),
                  static_cast<int>(command.help.size()), command.help.data());
   }
+  std::fprintf(out, "  --version\n      print the commit ocean was built from\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::span<char*> args(argv + 1, argc - 1);
+  if (!args.empty() && std::string_view(args[0]) == "--version") {
+    std::printf("ocean %s\n", ocean::bench::program_version());
+    return kOk;
+  }
   if (args.empty() || std::string_view(args[0]) == "--help" || std::string_view(args[0]) == "-h") {
     print_usage(args.empty() ? stderr : stdout);
     return args.empty() ? kUsageError : kOk;

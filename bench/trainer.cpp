@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,6 +15,7 @@
 #include "agents/nn/serialize.h"
 #include "bench/agent_factory.h"
 #include "bench/checkpoint.h"
+#include "bench/version.h"
 #include "ocean/latent_space.h"
 #include "tasks/registry.h"
 
@@ -242,10 +244,10 @@ std::unique_ptr<tasks::Env> Trainer::make_env(const tasks::Task& task) const {
   return env;
 }
 
-Trainer::Rollout Trainer::rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
-                                  ReplayBuffer* enc, const StepLog* log) {
+Trainer::Rollout Trainer::rollout(tasks::Env& env, uint64_t env_seed, bool deterministic, Rng& rng,
+                                  ReplayBuffer* rl, ReplayBuffer* enc, const StepLog* log) {
   Rollout r;
-  env.reset(next_env_seed(), obs_.data());
+  env.reset(env_seed, obs_.data());
   agent_->start_trajectory(rng);
   for (int t = 0; t < max_path_; ++t) {
     agent_->act(obs_.data(), deterministic, rng, act_.data());
@@ -282,7 +284,7 @@ void Trainer::collect(int task, int steps, bool update_posterior, bool add_to_en
   agent_->reset_belief();
   nn::Mat context(config_.embedding_batch_size, agent_->context_dim());
   for (int n = 0; n < steps;) {
-    const Rollout r = rollout(*train_envs_[task], false, rng_act_, &rl_[task],
+    const Rollout r = rollout(*train_envs_[task], next_env_seed(), false, rng_act_, &rl_[task],
                               add_to_enc ? &enc_[task] : nullptr);
     n += r.steps;
     env_steps_ += r.steps;
@@ -302,6 +304,7 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
   const int episodes =
       maml ? on_policy_->trials_per_task() * on_policy_->phases() : config_.episodes_per_trial;
   Rng rng(seed);
+  uint64_t resets = 0;  // env resets: eval_env_seed(seed, resets)
   Evaluation e;
   if (maml) e.scored = on_policy_->trials_per_task();
   std::unique_ptr<tasks::Env> env;
@@ -322,8 +325,8 @@ Evaluation Trainer::evaluate(const std::vector<tasks::Task>& tasks, uint64_t see
       for (int n = 0; trial ? int(returns.size()) < episodes : n < config_.num_steps_per_eval;) {
         log.run = run;
         log.trajectory = int(returns.size());
-        const Rollout r =
-            rollout(*env, deterministic, rng, nullptr, nullptr, trajectories ? &log : nullptr);
+        const Rollout r = rollout(*env, eval_env_seed(seed, resets++), deterministic, rng, nullptr,
+                                  nullptr, trajectories ? &log : nullptr);
         n += r.steps;
         returns.push_back(r.ret);
         // A MAML agent takes its inner step once a phase's episodes are in.
@@ -421,6 +424,14 @@ void Trainer::run(std::ostream& progress, int stop_after) {
                                    : config_.num_iterations;
   const auto run_start = Clock::now();
   const int first = iteration_;
+  {  // which program trained which iterations: one line per invocation
+    const std::time_t now = std::time(nullptr);
+    char when[32];
+    std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    std::ofstream(config_.run_dir + "/invocations.txt", std::ios::app)
+        << when << "  iterations " << first << " -> " << last << "  ocean " << program_version()
+        << "  threads " << config_.threads << "\n";
+  }
   while (iteration_ < last) {
     Row metrics, timing;
     const long steps_before = env_steps_;

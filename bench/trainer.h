@@ -76,8 +76,9 @@ class Trainer {
   /// PEARL's evaluation on `tasks` (trajectories until num_steps_per_eval, online posterior;
   /// RL2: one trial of episodes_per_trial episodes per run, the hidden state carried across
   /// them, as it trains; ProMP, E-MAML: maml_rollouts episodes per phase, the agent's inner step
-  /// after each phase but the last, scored on the last) from an Rng seeded by `seed`, so
-  /// evaluating never disturbs training.
+  /// after each phase but the last, scored on the last). Its actions and env resets come from
+  /// `seed` alone, so evaluating never disturbs training and an evaluation is reproduced by
+  /// any call with the same seed (`ocean eval` reproduces the last logged test return).
   /// Actions: the mean when `deterministic`, else sampled; by default the agent's scoring mode
   /// (the mean for off-policy agents, PEARL's protocol; sampled for RL2, as ProMP and garage
   /// score it). With `trajectories`, every step is also written there as a CSV row (header
@@ -94,7 +95,13 @@ class Trainer {
   /// The seed of the test evaluation at the current iteration (the metrics log's and `ocean
   /// eval`'s).
   uint64_t eval_seed() const { return uint64_t(config_.seed) * 7919 + uint64_t(iteration_); }
-  /// The seed of the next env reset of a rollout; counts it (the counter is checkpointed).
+  /// The seed of the k-th env reset (k = 0, 1, ...) of evaluate(..., seed, ...): a stream of
+  /// its own for each seed, away from the training resets' (next_env_seed()).
+  static uint64_t eval_env_seed(uint64_t seed, uint64_t k) {
+    return ((seed << 20) ^ 0x243f6a8885a308d3ULL) + k;
+  }
+  /// The seed of the next env reset of a training rollout; counts it (the counter is
+  /// checkpointed).
   uint64_t next_env_seed() { return config_.seed * 1000003ULL + env_seeds_++; }
   const MetricsLog& metrics() const { return *log_; }
 
@@ -112,8 +119,9 @@ class Trainer {
   };
   // The family's env for `task`; the oracle's observes the active goal.
   std::unique_ptr<tasks::Env> make_env(const tasks::Task& task) const;
-  Rollout rollout(tasks::Env& env, bool deterministic, Rng& rng, ReplayBuffer* rl,
-                  ReplayBuffer* enc, const StepLog* log = nullptr);
+  // One trajectory from an env reset seeded by `env_seed`.
+  Rollout rollout(tasks::Env& env, uint64_t env_seed, bool deterministic, Rng& rng,
+                  ReplayBuffer* rl, ReplayBuffer* enc, const StepLog* log = nullptr);
   void collect(int task, int steps, bool update_posterior, bool add_to_enc);
   void train_step(Row& sums);
   // One iteration's collection and training: metrics (losses) and timing (sample_seconds,

@@ -1,7 +1,8 @@
 // The harness end to end on a tiny point-robot run: reproducible metrics, resume equal to an
 // uninterrupted run, bad configs rejected, and a non-finite loss stopping the run with the
 // iteration and the loss named while the last checkpoint stays intact; the evaluation's
-// per-step dump agrees with its returns.
+// per-step dump agrees with its returns; evaluations leave training alone and are reproduced
+// from a saved run.
 #include "bench/trainer.h"
 
 #include <gtest/gtest.h>
@@ -12,7 +13,9 @@
 #include <map>
 #include <sstream>
 #include <tuple>
+#include <vector>
 
+#include "bench/version.h"
 #include "tasks/registry.h"
 
 namespace ocean::bench {
@@ -189,6 +192,60 @@ TEST(Trainer, OpenWritesNothingIntoTheRun) {
   std::map<std::string, fs::file_time_type> after;
   for (const auto& f : fs::directory_iterator(c.run_dir)) after[f.path()] = f.last_write_time();
   EXPECT_EQ(before, after);
+}
+
+// A cheetah whose resets draw from their seeds (the point robot's start is fixed).
+Config tiny_cheetah(const std::string& name) {
+  Config c = tiny(name);
+  c.task = "cheetah-vel";
+  c.task_params = {{"train_tasks", 4}, {"test_tasks", 2}, {"max_steps", 30}};
+  c.max_path_length = 30;
+  c.num_steps_per_eval = 60;
+  return c;
+}
+
+// Evaluations seed their env resets from their own seed, not from the training counter: how
+// often a run evaluates changes nothing in its training.
+TEST(Trainer, EvaluatingChangesNothingInTraining) {
+  Config often = tiny_cheetah("eval_often"), once = tiny_cheetah("eval_once");
+  often.eval_every = 1;
+  once.eval_every = 3;  // only the last iteration
+  std::ostringstream log;
+  Trainer a(often), b(once);
+  a.run(log);
+  b.run(log);
+  ASSERT_EQ(a.metrics().metrics().size(), 3u);
+  EXPECT_EQ(a.metrics().metrics().front().count("test_return"), 1u);
+  EXPECT_EQ(b.metrics().metrics().front().count("test_return"), 0u);
+  EXPECT_EQ(a.metrics().metrics().back(), b.metrics().metrics().back());
+}
+
+// `ocean eval` (Trainer::open, then the evaluation at eval_seed()) gives the last logged test
+// return exactly.
+TEST(Trainer, AnOpenedRunReproducesItsLastLoggedTestReturn) {
+  Config c = tiny_cheetah("reproduce");
+  c.num_iterations = 2;
+  std::ostringstream log;
+  Trainer(c).run(log);
+  std::unique_ptr<Trainer> t = Trainer::open(c.run_dir);
+  const double logged = t->metrics().metrics().back().at("test_return");
+  EXPECT_EQ(t->evaluate(t->task_set().test, t->eval_seed()).final_return(), logged);
+  EXPECT_NE(t->evaluate(t->task_set().test, t->eval_seed() + 1).final_return(), logged);
+}
+
+// Each training invocation says in the run folder which program trained which iterations.
+TEST(Trainer, EachInvocationRecordsTheProgramAndItsIterations) {
+  Config c = tiny("invocations");
+  std::ostringstream log;
+  Trainer(c).run(log, 1);
+  Trainer::resume(c.run_dir)->run(log);
+  std::istringstream in(slurp(fs::path(c.run_dir) / "invocations.txt"));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u);
+  const std::string program = std::string("  ocean ") + program_version() + "  ";
+  EXPECT_NE(lines[0].find("  iterations 0 -> 1" + program), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("  iterations 1 -> 3" + program), std::string::npos) << lines[1];
 }
 
 TEST(Trainer, TruncatedCheckpointIsAnError) {

@@ -293,7 +293,9 @@ class PyBatchEnv {
 class PyAgent {
  public:
   explicit PyAgent(const std::string& checkpoint)
-      : trainer_(ocean::bench::Trainer::open(checkpoint)), rng_(trainer_->eval_seed()) {
+      : trainer_(ocean::bench::Trainer::open(checkpoint)),
+        rng_(trainer_->eval_seed()),
+        seed_(trainer_->eval_seed()) {
     const ocean::tasks::EnvDims dims =
         ocean::tasks::make_family(trainer_->config().task, trainer_->config().task_params)->dims();
     obs_dim_ = dims.obs_dim;
@@ -304,7 +306,9 @@ class PyAgent {
   int act_dim() const { return act_dim_; }
   int iteration() const { return trainer_->iteration(); }
   uint64_t eval_seed() const { return trainer_->eval_seed(); }
-  uint64_t next_env_seed() { return trainer_->next_env_seed(); }
+  // The seeds of the resets of the evaluation seeded by the last seed() (eval_seed at first),
+  // in order: `ocean eval`'s.
+  uint64_t next_env_seed() { return ocean::bench::Trainer::eval_env_seed(seed_, resets_++); }
   std::string config() const { return to_json(trainer_->config()).dump(); }
   std::string task_sets() const {
     nlohmann::json j;
@@ -312,7 +316,11 @@ class PyAgent {
     return j.dump();
   }
 
-  void seed(uint64_t s) { rng_.reseed(s); }
+  void seed(uint64_t s) {
+    rng_.reseed(s);
+    seed_ = s;
+    resets_ = 0;
+  }
   void reset_belief() { trainer_->agent().reset_belief(); }
   void start_trajectory() { trainer_->agent().start_trajectory(rng_); }
   void infer_posterior() { trainer_->agent().infer_posterior_from_online_context(); }
@@ -336,6 +344,7 @@ class PyAgent {
  private:
   std::unique_ptr<ocean::bench::Trainer> trainer_;
   Rng rng_;
+  uint64_t seed_, resets_ = 0;
   int obs_dim_ = 0, act_dim_ = 0;
 };
 

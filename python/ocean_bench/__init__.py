@@ -303,11 +303,13 @@ class Agent:
         return make(self.config["task"], **self.task_sets["test"][0]["params"])
 
     def seed(self, seed):
-        """Restarts the agent's generator (z samples, stochastic actions) from `seed`."""
+        """Restarts the agent's generator (z samples, stochastic actions) from `seed`, and the
+        env seeds of next_env_seed() at those of an evaluation seeded by `seed`."""
         self._agent.seed(int(seed))
 
     def next_env_seed(self):
-        """The seed of the next env reset, counted as the trainer counts its rollouts."""
+        """The seed of the next env reset of the evaluation seeded by the last seed() call
+        (eval_seed before any): `ocean eval`'s k-th reset at the k-th call."""
         return self._agent.next_env_seed()
 
     def reset_belief(self):

@@ -9,14 +9,15 @@ import sys
 
 
 def resolve(path):
-    """The preset at `path` with its `extends` chain applied."""
+    """The preset at `path` with its `extends` applied as `ocean` applies it: one file or a
+    list applied in order, each with its own chain, then the file's own keys."""
     config = json.load(open(path))
-    parent = config.pop("extends", None)
-    if parent is None:
-        return config
-    base = resolve(os.path.join(os.path.dirname(path), parent))
-    base.update(config)
-    return base
+    parents = config.pop("extends", [])
+    resolved = {}
+    for parent in [parents] if isinstance(parents, str) else parents:
+        resolved.update(resolve(os.path.join(os.path.dirname(path), parent)))
+    resolved.update(config)
+    return resolved
 
 
 preset, base = resolve(sys.argv[1]), resolve(sys.argv[2])
