@@ -16,14 +16,16 @@ void TransitionBatch::resize(int rows, int obs_dim, int act_dim) {
 
 void TransitionBatch::gather_rows(const TransitionBatch& from, std::span<const int> rows) {
   resize(int(rows.size()), int(from.obs.cols()), int(from.act.cols()));
+  // Row-major: each row is contiguous, so plain copies (Eigen's row blocks cost more per call).
+  const Eigen::Index O = obs.cols(), A = act.cols();
   for (size_t r = 0; r < rows.size(); ++r) {
     const Eigen::Index i = Eigen::Index(r), f = rows[r];
-    obs.row(i) = from.obs.row(f);
-    act.row(i) = from.act.row(f);
-    reward.row(i) = from.reward.row(f);
-    next_obs.row(i) = from.next_obs.row(f);
-    terminal.row(i) = from.terminal.row(f);
-    task_reward.row(i) = from.task_reward.row(f);
+    std::copy_n(&from.obs(f, 0), O, &obs(i, 0));
+    std::copy_n(&from.act(f, 0), A, &act(i, 0));
+    std::copy_n(&from.next_obs(f, 0), O, &next_obs(i, 0));
+    reward(i, 0) = from.reward(f, 0);
+    terminal(i, 0) = from.terminal(f, 0);
+    task_reward(i, 0) = from.task_reward(f, 0);
   }
 }
 

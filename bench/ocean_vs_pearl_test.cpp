@@ -8,8 +8,8 @@
 // posterior from the first), the score being the last episode's return.
 // Seed 1; margin 3. Measured: OCEAN -20.8 (-20.0 before issue 22's batch of batch_size rows
 // drawn from one trajectory per task), PEARL -24.6 (standing still -40, straight to each
-// active goal -14.0: results/studies/two_stage_point_robot/README.md, which runs all agents). Seeds 2 and
-// 3 of the same preset gave OCEAN -34.9 / -21.0 against PEARL -32.8 / -26.2: at this budget
+// active goal -14.0: results/studies/two_stage_point_robot/README.md, which runs all agents). Seeds
+// 2 and 3 of the same preset gave OCEAN -34.9 / -21.0 against PEARL -32.8 / -26.2: at this budget
 // (8,000 updates) one seed in three does not separate, so the seed is fixed.
 #include <gtest/gtest.h>
 

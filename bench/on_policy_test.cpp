@@ -94,8 +94,8 @@ TEST(OnPolicy, EpisodesThatEndEarlyAreMasked) {
 // The learning test of the RL2 issue, on the two-stage point robot of
 // results/presets/two-stage-point-robot.json (seed 1; goal (1, 0) or (-1, 0), possibly jumping
 // to the other side at step 20 of 40; standing still scores -40, straight to each active goal
-// -14.0) with the RL2 settings of results/studies/two_stage_point_robot/rl2/spec.json (the preset's shared
-// lr 1e-3 and gamma 0.9; 32 two-episode trials per iteration, 5 epochs of minibatches of 8
+// -14.0) with the RL2 settings of results/studies/two_stage_point_robot/rl2/spec.json (the preset's
+// shared lr 1e-3 and gamma 0.9; 32 two-episode trials per iteration, 5 epochs of minibatches of 8
 // trials), 60 iterations (153,600 env steps). RL2 must end above -24 and 6 above the same RL2
 // with its reward input zeroed, which cannot tell the tasks apart. Measured with the trial
 // scored as RL2 trains (sampled actions, the trial's last episode): -21.67 against -33.56 (the

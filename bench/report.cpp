@@ -110,6 +110,15 @@ bool all_finite(std::span<const double> x) {
   return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
 }
 
+// The resampling stream of one interval, named by what it describes ("final ocean"): a group's
+// interval then depends on its own runs only, not on which other groups the report was given
+// or their order. FNV-1a of the name, mixed into the report's fixed seed.
+Rng stream(uint64_t seed, const std::string& what) {
+  uint64_t h = 1469598103934665603ull;
+  for (const unsigned char ch : what) h = (h ^ ch) * 1099511628211ull;
+  return Rng(seed ^ h);
+}
+
 // The bootstrap intervals of the report, or (nan, nan) over values that are not all finite (a
 // diverged run's): no interval can be drawn from them.
 const Interval kNoInterval{std::nan(""), std::nan("")};
@@ -312,18 +321,20 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
   ReportSummary s;
   s.metric = options.metric;
   s.resamples = options.resamples;
-  Rng rng(2020);      // fixed: the same runs give the same report
-  Rng rliable(2021);  // the IQM and P(A > B) intervals: their own stream, the others' unchanged
+  // Fixed seeds (2020; 2021 for rliable's IQM and P(A > B)) and one stream per interval: the
+  // same runs give the same report, and a group's intervals are its own.
   for (const ReportGroup& g : groups) {
     ReportSummary::Group row{
         g.name, {}, g.final_values, mean(g.final_values), {}, mean(g.last10), {}, 0, {}};
     for (const ReportRun* r : g.runs) row.seeds.push_back(r->config.value("seed", Json()));
-    row.final_ci = interval_of_mean(g.final_values, options.resamples, rng);
-    row.last10_ci = interval_of_mean(g.last10, options.resamples, rng);
+    Rng final_rng = stream(2020, "final " + g.name), last10_rng = stream(2020, "last10 " + g.name);
+    row.final_ci = interval_of_mean(g.final_values, options.resamples, final_rng);
+    row.last10_ci = interval_of_mean(g.last10, options.resamples, last10_rng);
     row.iqm = iqm(g.final_values);
     row.iqm_ci = kNoInterval;
     if (all_finite(g.final_values)) {
       const std::vector<std::vector<double>> one_task = {g.final_values};
+      Rng rliable = stream(2021, "iqm " + g.name);
       row.iqm_ci = bootstrap_aggregate_iqm(one_task, kLevel, options.resamples, rliable);
     }
     for (size_t i = 0; i < g.runs.size(); ++i)
@@ -359,13 +370,17 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
                                 {},
                                 mean(ab[0]->last10) - mean(ab[1]->last10),
                                 {}};
-    d.final_ci =
-        interval_of_difference(ab[0]->final_values, ab[1]->final_values, options.resamples, rng);
-    d.last10_ci = interval_of_difference(ab[0]->last10, ab[1]->last10, options.resamples, rng);
+    const std::string pair = diff[0] + " - " + diff[1];
+    Rng final_rng = stream(2020, "final " + pair), last10_rng = stream(2020, "last10 " + pair);
+    d.final_ci = interval_of_difference(ab[0]->final_values, ab[1]->final_values, options.resamples,
+                                        final_rng);
+    d.last10_ci =
+        interval_of_difference(ab[0]->last10, ab[1]->last10, options.resamples, last10_rng);
     s.difference = d;
     if (all_finite(ab[0]->final_values) && all_finite(ab[1]->final_values)) {
       const std::vector<TaskRuns> task = {{ab[0]->final_values, ab[1]->final_values}};
       ReportSummary::Improvement im{diff[0], diff[1], probability_of_improvement(task), {}, "", 0};
+      Rng rliable = stream(2021, "P " + diff[0] + " > " + diff[1]);
       im.ci = bootstrap_probability_of_improvement(task, kLevel, options.resamples, rliable);
       im.verdict = im.ci.low > 0.5    ? diff[0] + " > " + diff[1]
                    : im.ci.high < 0.5 ? diff[0] + " < " + diff[1]
@@ -377,8 +392,10 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
     if (!paired[0].empty()) {
       ReportSummary::Difference p{diff[0],         diff[1], paired[0].size(), mean(paired[0]), {},
                                   mean(paired[1]), {}};
-      p.final_ci = interval_of_mean(paired[0], options.resamples, rng);
-      p.last10_ci = interval_of_mean(paired[1], options.resamples, rng);
+      Rng paired_final = stream(2020, "paired final " + pair);
+      Rng paired_last10 = stream(2020, "paired last10 " + pair);
+      p.final_ci = interval_of_mean(paired[0], options.resamples, paired_final);
+      p.last10_ci = interval_of_mean(paired[1], options.resamples, paired_last10);
       s.paired = p;
     }
   }
@@ -488,7 +505,6 @@ AcrossSummary summarize_across(const std::vector<ReportRun>& runs, const ReportO
         }
     return std::pair{per, in};
   };
-  Rng rliable(2021);
   std::vector<std::string> seen;
   for (const auto& per_stratum : groups)
     for (const ReportGroup& g : per_stratum) {
@@ -510,6 +526,7 @@ AcrossSummary summarize_across(const std::vector<ReportRun>& runs, const ReportO
         finite = finite && all_finite(x);
       }
       row.mean = mean(pooled);
+      Rng rliable = stream(2021, "iqm " + g.name);
       if (finite) row.iqm_ci = bootstrap_aggregate_iqm(per, kLevel, options.resamples, rliable);
       s.groups.push_back(std::move(row));
     }
@@ -538,6 +555,7 @@ AcrossSummary summarize_across(const std::vector<ReportRun>& runs, const ReportO
     c.ci = kNoInterval;
     if (finite) {
       c.probability = probability_of_improvement(tasks);
+      Rng rliable = stream(2021, "P " + c.a + " > " + c.b);
       c.ci = bootstrap_probability_of_improvement(tasks, kLevel, options.resamples, rliable);
     }
     const size_t n = unfinished.size();
@@ -870,9 +888,7 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
   struct Curve {
     std::vector<double> x, mean, low, high;
   };
-  Rng rng(2020);
-  Rng line_rng(2022);  // the lines' intervals: their own stream, the curves' bands unchanged
-  std::vector<Curve> curves;
+  std::vector<Curve> curves;  // bands and lines resample from each group's own stream
   // Per group: drawn as a horizontal line (its mean final value and interval) or as a curve.
   std::vector<char> as_line(groups.size(), 0);
   std::vector<double> line_y(groups.size(), 0);
@@ -894,6 +910,7 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
     if ((listed(options.lines) || reference) && all_finite(g.final_values)) {
       as_line[gi] = 1;
       line_y[gi] = mean(g.final_values);
+      Rng line_rng = stream(2022, "line " + g.name);
       line_ci[gi] = bootstrap_mean(g.final_values, kLevel, kCurveResamples, line_rng);
       y0 = std::min(y0, line_ci[gi].low), y1 = std::max(y1, line_ci[gi].high);
       for (const ReportRun* r : g.runs)
@@ -909,6 +926,7 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       per_run.push_back(std::move(m));
     }
     Curve c;
+    Rng rng = stream(2020, "band " + g.name);
     for (const auto& [x, y] : per_run.front()) {
       std::vector<double> ys;
       for (const auto& m : per_run)

@@ -110,6 +110,36 @@ TEST(Report, GroupsByConfigKeyWithMeansIntervalsAndTheDifference) {
   EXPECT_NE(svg.find("ocean (3 seeds)"), std::string::npos);
 }
 
+// A group's intervals come from its own resampling stream: giving the report another group, or
+// the same groups in another order, leaves them as they were (they used to shift a little).
+TEST(Report, AGroupsIntervalsAreItsOwn) {
+  const fs::path root = runs_folder();
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ReportOptions options;
+  options.by = {"agent"};
+  options.resamples = 500;
+  const std::vector<ReportGroup> both = group_runs(runs, options);
+  ASSERT_EQ(both.size(), 2u);
+  const ReportSummary together = summarize_report(both, options);
+  const ReportSummary alone = summarize_report({both[1]}, options);
+  const ReportSummary reversed = summarize_report({both[1], both[0]}, options);
+  const auto same = [](const Interval& a, const Interval& b) {
+    return a.low == b.low && a.high == b.high;
+  };
+  const ReportSummary::Group& pearl = together.groups[1];
+  ASSERT_EQ(pearl.name, "pearl");
+  EXPECT_LT(pearl.final_ci.low, pearl.final_ci.high);  // 10, 11, 12: a real interval
+  for (const ReportSummary* s : {&alone, &reversed}) {
+    const ReportSummary::Group& g = s->groups[0];
+    ASSERT_EQ(g.name, "pearl");
+    EXPECT_TRUE(same(g.final_ci, pearl.final_ci));
+    EXPECT_TRUE(same(g.last10_ci, pearl.last10_ci));
+    EXPECT_TRUE(same(g.iqm_ci, pearl.iqm_ci));
+  }
+  EXPECT_TRUE(same(reversed.groups[1].final_ci, together.groups[0].final_ci));
+}
+
 // Overlapping groups: P(A > B) holds 0.5 in its interval, the verdict is inconclusive and the
 // report says how many seeds the observed difference would need; one clearly below reads B > A.
 TEST(Report, ProbabilityOfImprovementVerdicts) {

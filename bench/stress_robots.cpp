@@ -21,8 +21,8 @@ namespace {
 
 // How an episode's actions are chosen; each episode draws one.
 enum class Mode { kUniform, kCorners, kBeyond, kHold, kFlip, kCount };
-const char* const kModeNames[] = {"uniform in [-1,1]", "random corners (+-1)",
-                                  "+-1e30 (clipped)", "one corner held", "sign flip each step"};
+const char* const kModeNames[] = {"uniform in [-1,1]", "random corners (+-1)", "+-1e30 (clipped)",
+                                  "one corner held", "sign flip each step"};
 
 struct Row {
   long steps = 0, episodes = 0, non_finite = 0;
@@ -58,11 +58,21 @@ Row stress(const char* family, const nlohmann::json& params, long steps) {
     for (size_t i = 0; i < act.size(); ++i) {
       const float sign = rng.below(2) ? 1.f : -1.f;
       switch (mode) {
-        case Mode::kUniform: act[i] = float(2 * rng.uniform() - 1); break;
-        case Mode::kCorners: act[i] = sign; break;
-        case Mode::kBeyond: act[i] = sign * 1e30f; break;
-        case Mode::kHold: act[i] = held[i]; break;
-        default: act[i] = (t % 2 ? 1.f : -1.f) * held[i]; break;
+        case Mode::kUniform:
+          act[i] = float(2 * rng.uniform() - 1);
+          break;
+        case Mode::kCorners:
+          act[i] = sign;
+          break;
+        case Mode::kBeyond:
+          act[i] = sign * 1e30f;
+          break;
+        case Mode::kHold:
+          act[i] = held[i];
+          break;
+        default:
+          act[i] = (t % 2 ? 1.f : -1.f) * held[i];
+          break;
       }
     }
     ocean::tasks::StepResult s;
@@ -113,8 +123,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   int failures = 0;
-  std::printf("%-31s %9s %8s %10s %12s %9s\n", "robot (task family, engine)", "steps",
-              "episodes", "non-finite", "max |obs|", "steps/s");
+  std::printf("%-31s %9s %8s %10s %12s %9s\n", "robot (task family, engine)", "steps", "episodes",
+              "non-finite", "max |obs|", "steps/s");
   struct Robot {
     const char* family;
     const char* physics;  // nullptr: the family's default engine

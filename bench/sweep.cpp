@@ -37,7 +37,9 @@ using OrderedJson = nlohmann::ordered_json;
 constexpr int kOk = 0, kRunError = 1, kUsageError = 2, kInterrupted = 130;
 
 const char* const kUsage =
-    "usage: ocean sweep SPEC.json [--backend local|slurm] [--jobs N] [--dir SWEEP_DIR]\n"
+    "usage: ocean sweep SPEC.json [--backend local|slurm] [--jobs N] [--dir SWEEP_DIR] "
+    "[--prepare]\n"
+    "       (--prepare: write the sweep folder and every run's config, start nothing)\n"
     "       ocean sweep status SWEEP_DIR      per run: pending, running, done, failed\n"
     "       ocean sweep resubmit SWEEP_DIR    submit the unfinished runs to Slurm again\n"
     "       ocean sweep run RUN_DIR           one run: skip if done, resume if killed, else "
@@ -967,8 +969,13 @@ int sweep_command(std::span<char*> args) {
   }
   std::string backend = "local", dir;
   int jobs = 1;
+  bool prepare_only = false;
   for (size_t i = 1; i < args.size(); ++i) {
     const std::string_view flag = args[i];
+    if (flag == "--prepare") {
+      prepare_only = true;
+      continue;
+    }
     if (i + 1 >= args.size() || (flag != "--backend" && flag != "--jobs" && flag != "--dir")) {
       std::fprintf(stderr, "ocean sweep: unknown or incomplete flag '%s'\n%s", args[i], kUsage);
       return kUsageError;
@@ -988,6 +995,13 @@ int sweep_command(std::span<char*> args) {
     prepare_sweep(sweep);
     std::fprintf(stderr, "sweep %s: %zu runs in %s\n", sweep.name.c_str(), sweep.runs.size(),
                  sweep.dir.c_str());
+    if (prepare_only) {
+      std::fprintf(stderr,
+                   "prepared, nothing started: ocean sweep %s runs them here (or --backend "
+                   "slurm), ocean sweep run RUN_DIR one of them\n",
+                   args[0]);
+      return kOk;
+    }
     if (backend == "slurm") return submit_unfinished(sweep);
     return run_local(sweep, jobs, std::cerr);
   });

@@ -332,6 +332,22 @@ TEST(LocalBackend, ASecondSweepOnTheSameFolderIsRefused) {
   EXPECT_TRUE(fs::exists(dir / "sweep/runs/seed-1/metrics.csv"));
 }
 
+// --prepare writes the sweep folder and every run's config and starts nothing: no run has a
+// metric, the status lists each as pending, and the sweep run afterwards trains them all.
+TEST(LocalBackend, PrepareWritesTheSweepAndStartsNothing) {
+  const fs::path dir = fresh_dir("prepare");
+  const fs::path spec =
+      write_spec(dir, R"("axes": {"seed": [1, 2]}, "overrides": {"num_iterations": 2})");
+  EXPECT_EQ(run_ocean({"sweep", spec.string(), "--prepare"}), 0);
+  EXPECT_TRUE(fs::exists(dir / "sweep/sweep.json"));
+  for (const char* run : {"seed-1", "seed-2"}) {
+    EXPECT_TRUE(fs::exists(dir / "sweep/runs" / run / "config.json")) << run;
+    EXPECT_FALSE(fs::exists(dir / "sweep/runs" / run / "metrics.csv")) << run;
+  }
+  EXPECT_EQ(run_ocean({"sweep", spec.string()}), 0);
+  EXPECT_TRUE(fs::exists(dir / "sweep/runs/seed-2/metrics.csv"));
+}
+
 // A sweep's size is counted from its axes before anything is expanded: 1000 x 1000 values (1e6
 // runs, which used to take 5.6 GB in a minute) is refused at once naming the count.
 TEST(SweepSpec, TooManyRunsAreRefusedBeforeTheyAreExpanded) {

@@ -1,5 +1,6 @@
 #include "agents/nn/optim.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,12 +30,20 @@ void Adam<T>::step() {
   for (size_t i = 0; i < params_.size(); ++i) {
     Param<T>& p = *params_[i];
     if (p.grad.size() != p.value.size()) continue;  // never reached by a gradient
-    auto g = p.grad.array();
-    auto m = m_[i].array();
-    auto v = v_[i].array();
-    m = b1 * m + (T(1) - b1) * g;
-    v = b2 * v + (T(1) - b2) * g.square();
-    p.value.array() -= step * m / (v.sqrt() * inv_sqrt_c2 + eps);
+    // In chunks that stay in the L1 cache: one trip through memory for the four arrays of a
+    // large parameter (OCEAN's block input weights) instead of three; the same arithmetic.
+    constexpr Eigen::Index kChunk = 1024;
+    const Eigen::Index size = p.value.size();
+    for (Eigen::Index at = 0; at < size; at += kChunk) {
+      const Eigen::Index len = std::min(kChunk, size - at);
+      const auto g = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>(p.grad.data() + at, len);
+      auto m = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>(m_[i].data() + at, len);
+      auto v = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>(v_[i].data() + at, len);
+      auto w = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>(p.value.data() + at, len);
+      m = b1 * m + (T(1) - b1) * g;
+      v = b2 * v + (T(1) - b2) * g.square();
+      w -= step * m / (v.sqrt() * inv_sqrt_c2 + eps);
+    }
   }
 }
 

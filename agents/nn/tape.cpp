@@ -597,11 +597,20 @@ void Tape<T>::backward(std::span<const Var> outs, std::span<const M> seeds) {
 
 template <class T>
 void Tape<T>::backward_from(int out) {
-  for (int i = out; i >= 0; --i)
-    if (nodes_[i].requires_grad && nodes_[i].has_grad) backprop(i);
+  // A parameter whose Param::grad already has its shape (zero_grad) takes its contributions
+  // there directly: no gradient buffer of its own to zero, fill and add over afterwards. The
+  // sums are the same, term for term, as adding the node's total into a zeroed Param::grad.
   for (int i = 0; i <= out; ++i) {
     Node& n = nodes_[i];
-    if (!n.requires_grad) continue;
+    n.direct = n.op == Op::kParam && n.requires_grad && !n.has_grad &&
+               n.param->grad.rows() == n.param->value.rows() &&
+               n.param->grad.cols() == n.param->value.cols();
+  }
+  for (int i = out; i >= 0; --i)
+    if (nodes_[i].requires_grad && nodes_[i].has_grad && !nodes_[i].direct) backprop(i);
+  for (int i = 0; i <= out; ++i) {
+    Node& n = nodes_[i];
+    if (!n.requires_grad || n.direct) continue;
     if (!n.has_grad && (n.op == Op::kInput || n.op == Op::kParam)) {
       const M& v = value(Var{i});
       n.grad.setZero(v.rows(), v.cols());
@@ -621,19 +630,26 @@ void Tape<T>::backprop(int i) {
   Node& n = nodes_[i];
   const M& g = n.grad;
   // Adds `expr` into node k's gradient: the first contribution assigns, later ones add.
+  // A direct parameter's gradient lives in its Param::grad (see backward_from).
   auto acc = [&](int k, const auto& expr) {
     Node& t = nodes_[k];
     if (!t.requires_grad) return;
-    if (t.has_grad) {
+    if (t.direct) {
+      t.param->grad += expr;
+    } else if (t.has_grad) {
       t.grad += expr;
     } else {
       t.grad = expr;
-      t.has_grad = true;
     }
+    t.has_grad = true;
   };
   // Gives node k a zero gradient to add blocks into.
   auto zeroed = [&](int k) -> M& {
     Node& t = nodes_[k];
+    if (t.direct) {
+      t.has_grad = true;
+      return t.param->grad;
+    }
     if (!t.has_grad) {
       const M& v = value(Var{k});
       t.grad.setZero(v.rows(), v.cols());
@@ -656,7 +672,10 @@ void Tape<T>::backprop(int i) {
   auto gemm_acc = [&](int k, const M& a, bool ta, const M& b, bool tb) {
     Node& t = nodes_[k];
     if (!t.requires_grad) return;
-    gemm(t.grad, a, ta, b, tb, t.has_grad);
+    if (t.direct)
+      gemm(t.param->grad, a, ta, b, tb, true);
+    else
+      gemm(t.grad, a, ta, b, tb, t.has_grad);
     t.has_grad = true;
   };
   const auto ga = g.array();

@@ -160,8 +160,12 @@ class Tape {
   void backward(Var loss);
   /// Back-propagates from any node with the given seed gradient (same shape as its value).
   void backward(Var out, const M& seed);
-  /// The gradient of a node after backward(); for a leaf that no gradient reached, zeros.
-  const M& grad(Var v) const { return nodes_[v.id].grad; }
+  /// The gradient of a node after backward(); for a leaf that no gradient reached, zeros. A
+  /// parameter's gradient is its Param::grad (added there directly once zero_grad shaped it).
+  const M& grad(Var v) const {
+    const Node& n = nodes_[v.id];
+    return n.direct ? n.param->grad : n.grad;
+  }
   /// Back-propagates from several nodes at once, each with its seed (same shapes): Param::grad
   /// gets sum_k d (seed_k . out_k) / d p. With the outputs of gradients() as `outs` and a vector
   /// v as the seeds, that is the Hessian-vector product H v.
@@ -233,6 +237,7 @@ class Tape {
     M grad;
     M aux, tmp, tmp2;       // saved for backward (derivatives, broadcasts) and scratch
     bool has_grad = false;  // whether grad holds a contribution in this backward pass
+    bool direct = false;    // a parameter adding straight into its Param::grad (backward_from)
     std::vector<int> list;  // operands of concat; indices of gather
   };
 

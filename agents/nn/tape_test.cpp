@@ -387,6 +387,38 @@ TEST(Tape, DetachedBranchGetsNoGradient) {
   EXPECT_LT((analytic - x.grad).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// A parameter whose Param::grad zero_grad shaped takes its contributions there directly; one
+// never zeroed gets the node's total copied in. Both give the same gradient bit for bit (here
+// a weight used by two products and a sum), a second backward adds to it, and Tape::grad of the
+// parameter's node is its Param::grad.
+TEST(Tape, AParametersGradientIsTheSameWhetherOrNotZeroGradShapedIt) {
+  Rng rng(7);
+  Param<double> w = make("w", 3, 4, -1, 1, rng);
+  M x0(5, 3), x1(5, 4);
+  fill_uniform<double>(x0, -1, 1, rng);
+  fill_uniform<double>(x1, -1, 1, rng);
+  auto loss = [&](TapeD& t, Var* wv) {
+    *wv = t.param(w);
+    const Var a = t.matmul(t.input(x0), *wv);                               // (5, 4)
+    const Var b = t.matmul(t.input(x1), *wv, false, /*transpose_b=*/true);  // (5, 3)
+    return t.add(weigh(t, t.tanh(a)), t.add(weigh(t, b, 5), t.sum(t.square(*wv))));
+  };
+  Var wv;
+  TapeD t;
+  w.grad.resize(0, 0);  // never zeroed: the node's own buffer, then copied
+  t.backward(loss(t, &wv));
+  const M copied = w.grad;
+  w.zero_grad();  // shaped: added into directly
+  t.clear();
+  t.backward(loss(t, &wv));
+  EXPECT_EQ(w.grad, copied);
+  EXPECT_EQ(t.grad(wv), w.grad);
+  EXPECT_GT(copied.cwiseAbs().maxCoeff(), 0.0);
+  t.clear();
+  t.backward(loss(t, &wv));  // no zero_grad between: the two passes add up
+  EXPECT_LT((w.grad - 2 * copied).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(Tape, InputGradientsAndUnreachedNodes) {
   TapeD t;
   M x0 = M::Constant(2, 2, 3.0);

@@ -104,14 +104,23 @@ FB=results/paper/cheetah_fwd_back/small
 study results/studies/late_start/spec.json results/studies/late_start \
   "PEARL with OCEAN's Dirichlet global latent on Cheetah-Fwd-Back paper-small (the late start)" \
   results/studies/late_start/sweep $FB/sweep --claim 'pearl-dirichlet=pearl'
-# RL2 at its own budget (ProMP's settings, 50.1M env steps) as a dashed line at its final value,
+# paper_small TASK_DIR TASK: the task's paper-small folder (TASK_DIR/small) with RL2 at its own
+# budget (ProMP's settings, 50.1M env steps; TASK_DIR/rl2) as a dashed line at its final value,
 # as the paper draws the on-policy baselines.
-MD=results/paper/main_figure/cheetah-multi-direc
-$only || "$OCEAN" sweep $MD/rl2/spec.json --jobs "${JOBS:-2}"
-study $MD/small/spec.json $MD/small \
-  "Cheetah-Multi-Direc, the paper protocol with small networks (paper-small; RL2 at its own budget, dashed): test return" \
-  $MD/small/sweep $MD/rl2/sweep --lines rl2 \
-  --claim 'ocean>pearl' --claim 'ocean>stochastic-pearl' --claim 'ocean>rl2'
+paper_small() {
+  local dir=$1
+  $only || "$OCEAN" sweep "$dir/rl2/spec.json" --jobs "${JOBS:-2}"
+  if $only && ! compgen -G "$dir/small/sweep/runs/*/metrics.csv" >/dev/null; then
+    echo "$2 paper-small: no run saved yet, no page" >&2
+    return
+  fi
+  study "$dir/small/spec.json" "$dir/small" \
+    "$2, the paper protocol with small networks (paper-small; RL2 at its own budget, dashed): test return" \
+    "$dir/small/sweep" "$dir/rl2/sweep" --lines rl2 \
+    --claim 'ocean>pearl' --claim 'ocean>stochastic-pearl' --claim 'ocean>rl2'
+}
+paper_small results/paper/main_figure/cheetah-multi-direc Cheetah-Multi-Direc
+paper_small results/paper/main_figure/cheetah-multi-vel "Cheetah-Multi-Vel(-1, 3)"
 # across OUT DIR... -- CLAIM...: a claim's tasks together (`ocean report --across task`): each
 # task's final values normalised between its standing still and its oracle, the IQM pooled over
 # the tasks and P(A > B) averaged over them, with stratified intervals; OUT/test_return-across-task.md.
