@@ -110,10 +110,14 @@ study results/studies/late_start/spec.json results/studies/late_start \
 paper_small() {
   local dir=$1
   $only || "$OCEAN" sweep "$dir/rl2/spec.json" --jobs "${JOBS:-2}"
-  if $only && ! compgen -G "$dir/small/sweep/runs/*/metrics.csv" >/dev/null; then
-    echo "$2 paper-small: no run saved yet, no page" >&2
-    return
-  fi
+  local a
+  for a in small/sweep/runs/*_agent-ocean small/sweep/runs/*_agent-pearl \
+    small/sweep/runs/*_agent-stochastic-pearl rl2/sweep/runs/*; do
+    if $only && ! compgen -G "$dir/$a/metrics.csv" >/dev/null; then
+      echo "$2 paper-small: no page until every claimed agent has a run with rows ($a)" >&2
+      return
+    fi
+  done
   study "$dir/small/spec.json" "$dir/small" \
     "$2, the paper protocol with small networks (paper-small; RL2 at its own budget, dashed): test return" \
     "$dir/small/sweep" "$dir/rl2/sweep" --lines rl2 \
