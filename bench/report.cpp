@@ -955,13 +955,18 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
     std::snprintf(buf, sizeof buf, "%.1f,%.1f ", px(x), py(y));
     return std::string(buf);
   };
+  const std::string title = options.title.empty()
+                                ? options.metric + ": mean over seeds, 95% bootstrap band"
+                                : options.title;
+  // A long title gets a smaller font (sans-serif averages about 0.55 em a character), so that
+  // it fits the figure's width instead of running past both edges; 14 at most, 8 at least.
+  const double title_font = std::clamp((W - 20) / (0.55 * double(title.size())), 8.0, 14.0);
+  std::snprintf(buf, sizeof buf, "%.1f", title_font);
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">"
-    << escape(options.title.empty() ? options.metric + ": mean over seeds, 95% bootstrap band"
-                                    : options.title)
-    << "</text>\n";
+    << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"" << buf << "\">"
+    << escape(title) << "</text>\n";
   for (double t : ticks(x0, x1, 6)) {
     std::snprintf(buf, sizeof buf, "%.1f", px(t));
     s << "<line x1=\"" << buf << "\" x2=\"" << buf << "\" y1=\"" << T << "\" y2=\"" << H - B

@@ -140,6 +140,30 @@ TEST(Report, AGroupsIntervalsAreItsOwn) {
   EXPECT_TRUE(same(reversed.groups[1].final_ci, together.groups[0].final_ci));
 }
 
+// The figure's title shrinks to fit its width: a short one at 14, a 120-character one smaller
+// (it used to run past both edges of the 760-wide figure), a very long one at the floor of 8.
+TEST(Report, ALongTitleGetsASmallerFontToFitTheFigure) {
+  const fs::path root = runs_folder();
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ReportOptions options;
+  options.by = {"agent"};
+  options.resamples = 100;
+  const std::vector<ReportGroup> groups = group_runs(runs, options);
+  auto font_of_title = [&](const std::string& title) {
+    options.title = title;
+    const std::string svg = report_svg(groups, options);
+    const size_t at = svg.find("text-anchor=\"middle\" font-size=\"");
+    EXPECT_NE(at, std::string::npos);
+    return std::stod(svg.substr(at + 32));
+  };
+  EXPECT_DOUBLE_EQ(font_of_title("short"), 14.0);
+  const double mid = font_of_title(std::string(120, 'x'));
+  EXPECT_LT(mid, 14.0);
+  EXPECT_LE(0.55 * mid * 120, 740.0 + 1e-9);
+  EXPECT_DOUBLE_EQ(font_of_title(std::string(400, 'x')), 8.0);
+}
+
 // Overlapping groups: P(A > B) holds 0.5 in its interval, the verdict is inconclusive and the
 // report says how many seeds the observed difference would need; one clearly below reads B > A.
 TEST(Report, ProbabilityOfImprovementVerdicts) {

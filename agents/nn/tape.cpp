@@ -67,6 +67,7 @@ typename Tape<T>::Node& Tape<T>::push(Op op, int a, int b) {
   n.b = b;
   n.c = -1;
   n.param = nullptr;
+  n.direct = false;  // a reused slot may have held a direct parameter (grad() reads this)
   n.requires_grad = (a >= 0 && nodes_[a].requires_grad) || (b >= 0 && nodes_[b].requires_grad);
   return n;
 }

@@ -419,6 +419,24 @@ TEST(Tape, AParametersGradientIsTheSameWhetherOrNotZeroGradShapedIt) {
   EXPECT_LT((w.grad - 2 * copied).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// A slot that held a direct parameter in the last recording forgets it when reused: Tape::grad
+// of an input recorded there after the loss used to follow the slot's old (now null) parameter.
+TEST(Tape, AReusedSlotForgetsThatItHeldAParameter) {
+  Rng rng(3);
+  Param<double> w = make("w", 2, 2, -1, 1, rng);
+  w.zero_grad();
+  const M x0 = M::Constant(2, 2, 1.0);
+  TapeD t;
+  for (int i = 0; i < 3; ++i) t.input(x0);  // slots 0-2
+  t.backward(t.sum(t.square(t.param(w))));  // w's node is slot 3, direct
+  t.clear();
+  const Var x = t.input(x0, true);
+  t.backward(t.sum(t.square(x)));                 // slots 0-2
+  const Var late = t.input(x0, true);             // slot 3, after the loss
+  EXPECT_NE(t.grad(late).data(), w.grad.data());  // not the old parameter's gradient
+  EXPECT_DOUBLE_EQ(t.grad(x)(0, 0), 2.0);
+}
+
 TEST(Tape, InputGradientsAndUnreachedNodes) {
   TapeD t;
   M x0 = M::Constant(2, 2, 3.0);
