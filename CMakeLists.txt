@@ -93,6 +93,14 @@ if(OCEAN_BUILD_TESTS)
     add_test(NAME calibrate_test COMMAND ${OCEAN_PYTHON3}
                                          ${PROJECT_SOURCE_DIR}/results/tools/calibrate_test.py)
     set_tests_properties(calibrate_test PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+    # results/compute.md's table (results/tools/run_minutes.py) on a made-up sweep in a throwaway
+    # git repository (needs git, as a clone of this project does).
+    find_program(OCEAN_GIT git)
+    if(OCEAN_GIT)
+      add_test(NAME run_minutes_test COMMAND ${OCEAN_PYTHON3}
+                                             ${PROJECT_SOURCE_DIR}/results/tools/run_minutes_test.py)
+      set_tests_properties(run_minutes_test PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+    endif()
   endif()
 endif()
 

@@ -432,7 +432,7 @@ claim_keys
   echo "(issue 22's reruns: for about 50 minutes beside a runaway test process; issue 23's first runs:"
   echo "for about 10 minutes beside two helpers' compilers at full share)."
   echo
-  python3 results/tools/run_minutes.py results/calibration/sweep results/calibration/*/sweep \
+  python3 results/tools/run_minutes.py --committed results/calibration/sweep results/calibration/*/sweep \
     results/paper/*/*/sweep results/paper/*/*/*/sweep; } \
   > results/compute.md
 echo "wrote results/compute.md"
