@@ -597,7 +597,17 @@ void Tape<T>::backward(std::span<const Var> outs, std::span<const M> seeds) {
 }
 
 template <class T>
+void Tape<T>::throw_not_reached(Var v) const {
+  throw std::logic_error("Tape::grad: node " + std::to_string(v.id) +
+                         (backward_out_ < 0
+                              ? " has had no backward since the tape was cleared"
+                              : " was recorded after the last backward's output, node " +
+                                    std::to_string(backward_out_)));
+}
+
+template <class T>
 void Tape<T>::backward_from(int out) {
+  backward_out_ = out;
   // A parameter whose Param::grad already has its shape (zero_grad) takes its contributions
   // there directly: no gradient buffer of its own to zero, fill and add over afterwards. The
   // sums are the same, term for term, as adding the node's total into a zeroed Param::grad.

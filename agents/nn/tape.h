@@ -58,6 +58,7 @@ class Tape {
   /// Forgets the recorded operations, keeping all buffers for reuse.
   void clear() {
     size_ = 0;
+    backward_out_ = -1;
     params_.clear();
   }
   /// Number of nodes recorded since the last clear().
@@ -162,7 +163,10 @@ class Tape {
   void backward(Var out, const M& seed);
   /// The gradient of a node after backward(); for a leaf that no gradient reached, zeros. A
   /// parameter's gradient is its Param::grad (added there directly once zero_grad shaped it).
+  /// Throws std::logic_error for a node recorded after the last backward's output (or before any
+  /// backward since clear()): no backward reached it, and its slot holds an older recording's.
   const M& grad(Var v) const {
+    if (v.id > backward_out_) throw_not_reached(v);
     const Node& n = nodes_[v.id];
     return n.direct ? n.param->grad : n.grad;
   }
@@ -246,6 +250,7 @@ class Tape {
   Var binary(Op op, Var a, Var b);
   void backprop(int n);
   void backward_from(int out);
+  [[noreturn]] void throw_not_reached(Var v) const;
   // The recorded backward of node n: its operands' adjoint contributions, as new nodes.
   void record_backprop(int n);
   // Adds contribution c to the recorded adjoint of node k (when k requires a gradient).
@@ -259,6 +264,7 @@ class Tape {
 
   std::vector<Node> nodes_;
   int size_ = 0;
+  int backward_out_ = -1;  // the output of the last backward since clear() (-1: none)
   std::vector<std::pair<const Param<T>*, int>> params_;  // param nodes recorded, by parameter
   std::vector<int> adjoint_;                             // gradients(): node -> adjoint node
   std::vector<int> index_;                               // gradients(): a gather's indices

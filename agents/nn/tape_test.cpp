@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "agents/nn/gradcheck.h"
@@ -420,7 +421,8 @@ TEST(Tape, AParametersGradientIsTheSameWhetherOrNotZeroGradShapedIt) {
 }
 
 // A slot that held a direct parameter in the last recording forgets it when reused: Tape::grad
-// of an input recorded there after the loss used to follow the slot's old (now null) parameter.
+// of an input recorded there after the loss followed the slot's old (now null) parameter (now it
+// throws: no backward reached that input).
 TEST(Tape, AReusedSlotForgetsThatItHeldAParameter) {
   Rng rng(3);
   Param<double> w = make("w", 2, 2, -1, 1, rng);
@@ -431,10 +433,28 @@ TEST(Tape, AReusedSlotForgetsThatItHeldAParameter) {
   t.backward(t.sum(t.square(t.param(w))));  // w's node is slot 3, direct
   t.clear();
   const Var x = t.input(x0, true);
-  t.backward(t.sum(t.square(x)));                 // slots 0-2
-  const Var late = t.input(x0, true);             // slot 3, after the loss
-  EXPECT_NE(t.grad(late).data(), w.grad.data());  // not the old parameter's gradient
+  t.backward(t.sum(t.square(x)));                // slots 0-2
+  const Var late = t.input(x0, true);            // slot 3, after the loss
+  EXPECT_THROW(t.grad(late), std::logic_error);  // not the old parameter's gradient
   EXPECT_DOUBLE_EQ(t.grad(x)(0, 0), 2.0);
+}
+
+// A node recorded after the loss is not reached by its backward: Tape::grad of it throws, where
+// it returned whatever its slot held in the last recording (here that recording's 1 x 1 seed).
+TEST(Tape, GradOfANodeRecordedAfterTheLossThrows) {
+  const M x0 = M::Constant(2, 3, 1.5);
+  TapeD t;
+  const Var a = t.input(x0, true), b = t.input(x0, true);
+  t.backward(t.sum(t.mul(a, b)));  // slots 0-3; slot 3, the loss, holds the seed 1
+  t.clear();
+  const Var x = t.input(x0, true);
+  t.backward(t.sum(t.square(x)));      // slots 0-2
+  const Var late = t.input(x0, true);  // slot 3, after the loss
+  EXPECT_THROW(t.grad(late), std::logic_error);
+  EXPECT_DOUBLE_EQ(t.grad(x)(1, 2), 3.0);
+  t.clear();
+  const Var y = t.input(x0, true);
+  EXPECT_THROW(t.grad(y), std::logic_error);  // no backward since clear()
 }
 
 TEST(Tape, InputGradientsAndUnreachedNodes) {
