@@ -93,6 +93,11 @@ if(OCEAN_BUILD_TESTS)
     add_test(NAME calibrate_test COMMAND ${OCEAN_PYTHON3}
                                          ${PROJECT_SOURCE_DIR}/results/tools/calibrate_test.py)
     set_tests_properties(calibrate_test PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+    # The goal-following probe of a policy's evaluation trajectories (results/tools/goal_tracking.py)
+    # on made-up trajectories.
+    add_test(NAME goal_tracking_test COMMAND ${OCEAN_PYTHON3}
+                                             ${PROJECT_SOURCE_DIR}/results/tools/goal_tracking_test.py)
+    set_tests_properties(goal_tracking_test PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
     # results/compute.md's table (results/tools/run_minutes.py) on a made-up sweep in a throwaway
     # git repository (needs git, as a clone of this project does).
     find_program(OCEAN_GIT git)

@@ -363,13 +363,11 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
     for (int k = 0; k < 2; ++k)
       if (ab[k] == nullptr)
         throw std::invalid_argument("--diff: no group named '" + diff[size_t(k)] + "'");
-    ReportSummary::Difference d{diff[0],
-                                diff[1],
-                                std::min(ab[0]->runs.size(), ab[1]->runs.size()),
-                                mean(ab[0]->final_values) - mean(ab[1]->final_values),
-                                {},
-                                mean(ab[0]->last10) - mean(ab[1]->last10),
-                                {}};
+    ReportSummary::Difference d;
+    d.a = diff[0], d.b = diff[1];
+    d.seeds = ab[0]->runs.size(), d.seeds_b = ab[1]->runs.size();
+    d.final = mean(ab[0]->final_values) - mean(ab[1]->final_values);
+    d.last10 = mean(ab[0]->last10) - mean(ab[1]->last10);
     const std::string pair = diff[0] + " - " + diff[1];
     Rng final_rng = stream(2020, "final " + pair), last10_rng = stream(2020, "last10 " + pair);
     d.final_ci = interval_of_difference(ab[0]->final_values, ab[1]->final_values, options.resamples,
@@ -390,8 +388,9 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
     }
     const auto paired = paired_by_seed(*ab[0], *ab[1]);
     if (!paired[0].empty()) {
-      ReportSummary::Difference p{diff[0],         diff[1], paired[0].size(), mean(paired[0]), {},
-                                  mean(paired[1]), {}};
+      ReportSummary::Difference p;
+      p.a = diff[0], p.b = diff[1], p.seeds = paired[0].size(), p.by_seed = true;
+      p.final = mean(paired[0]), p.last10 = mean(paired[1]);
       Rng paired_final = stream(2020, "paired final " + pair);
       Rng paired_last10 = stream(2020, "paired last10 " + pair);
       p.final_ci = interval_of_mean(paired[0], options.resamples, paired_final);
@@ -445,9 +444,14 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
     s.claims.push_back(std::move(c));
   }
   if (still != nullptr && !options.claims.empty())
-    for (const ReportGroup& g : groups)
-      if (&g != still)
-        if (const auto p = alone(g.name, still->name).paired) s.vs_still.push_back(*p);
+    for (const ReportGroup& g : groups) {
+      if (&g == still) continue;
+      const ReportSummary one = alone(g.name, still->name);
+      if (one.paired)
+        s.vs_still.push_back(*one.paired);
+      else if (one.difference)
+        s.vs_still.push_back(*one.difference);
+    }
   for (const ReportGroup& g : groups) add_unfinished(g, s.unfinished);
   return s;
 }
@@ -743,6 +747,8 @@ nlohmann::json report_json(const ReportSummary& s) {
     return Json{{"a", d->a},
                 {"b", d->b},
                 {"seeds", d->seeds},
+                {"seeds_b", d->seeds_b},
+                {"by_seed", d->by_seed},
                 {"final", d->final},
                 {"final_ci", ci(d->final_ci)},
                 {"last10", d->last10},
@@ -869,12 +875,17 @@ std::string report_page(const ReportSummary& s, const ReportOptions& options,
     }
   }
   if (!s.vs_still.empty()) {
-    w << "\nEach group against standing still (`zero-action`, paired by seed): did it learn "
-         "anything?\n\n| group | final - still | 95% CI | last-10 - still | 95% CI |\n"
-         "|---|---|---|---|---|\n";
+    w << "\nEach group against standing still (`zero-action`): did it learn anything? Paired by "
+         "seed where the two ran the same seeds (a seed's runs share its task set), else the "
+         "difference of the two means, each group's seeds resampled on their own.\n\n"
+         "| group | seeds | final - still | 95% CI | last-10 - still | 95% CI |\n"
+         "|---|---|---|---|---|---|\n";
     for (const auto& v : s.vs_still)
-      w << "| " << v.a << " | " << fmt(v.final) << " | " << interval(v.final_ci) << " | "
-        << fmt(v.last10) << " | " << interval(v.last10_ci) << " |\n";
+      w << "| " << v.a << " | "
+        << (v.by_seed ? std::to_string(v.seeds) + (v.seeds == 1 ? " pair" : " pairs")
+                      : std::to_string(v.seeds) + " vs " + std::to_string(v.seeds_b))
+        << " | " << fmt(v.final) << " | " << interval(v.final_ci) << " | " << fmt(v.last10) << " | "
+        << interval(v.last10_ci) << " |\n";
   }
   w << "\n" << text_of(d / "reading.md");
   w << "\n## " << (s.metric == "test_return" ? std::string("Test-task return") : s.metric)
@@ -985,10 +996,16 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
     << "\" text-anchor=\"middle\">env steps</text>\n"
     << "<text transform=\"translate(16," << (T + H - B) / 2
     << ") rotate(-90)\" text-anchor=\"middle\">" << escape(options.metric) << "</text>\n";
+  struct LegendItem {
+    const char* color;
+    bool dashed;
+    std::string label;
+  };
+  std::vector<LegendItem> legend;
+  std::vector<std::array<double, 2>> drawn;  // the plotted points, in pixels
   for (size_t g = 0; g < curves.size(); ++g) {
     const Curve& c = curves[g];
     const char* color = kColors[g % std::size(kColors)];
-    const double ly = T + 16 + 16 * double(g);
     if (as_line[g]) {  // a reference: dashed across the plot, its interval as a band
       std::snprintf(buf, sizeof buf, "%.1f", py(line_ci[g].high));
       const std::string top = buf;
@@ -998,12 +1015,11 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       std::snprintf(buf, sizeof buf, "%.1f", py(line_y[g]));
       s << "<line class=\"reference\" x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << buf
         << "\" y2=\"" << buf << "\" stroke=\"" << color
-        << "\" stroke-width=\"1.8\" stroke-dasharray=\"6,4\"/>\n"
-        << "<line x1=\"" << L + 10 << "\" x2=\"" << L + 30 << "\" y1=\"" << ly << "\" y2=\"" << ly
-        << "\" stroke=\"" << color << "\" stroke-width=\"3\" stroke-dasharray=\"6,4\"/>\n"
-        << "<text x=\"" << L + 36 << "\" y=\"" << ly << "\" dominant-baseline=\"middle\">"
-        << escape(groups[g].name) << " (" << seeds(groups[g].runs.size()) << ", final "
-        << fmt(line_y[g]) << ")</text>\n";
+        << "\" stroke-width=\"1.8\" stroke-dasharray=\"6,4\"/>\n";
+      legend.push_back({color, true,
+                        groups[g].name + " (" + seeds(groups[g].runs.size()) + ", final " +
+                            fmt(line_y[g]) + ")"});
+      for (int k = 0; k <= 60; ++k) drawn.push_back({L + (W - L - R) * k / 60, py(line_y[g])});
       continue;
     }
     std::string band, line;
@@ -1014,10 +1030,40 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       << "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n"
       << "<polyline class=\"mean\" points=\"" << line << "\" fill=\"none\" stroke=\"" << color
       << "\" stroke-width=\"1.8\"/>\n";
-    s << "<line x1=\"" << L + 10 << "\" x2=\"" << L + 30 << "\" y1=\"" << ly << "\" y2=\"" << ly
-      << "\" stroke=\"" << color << "\" stroke-width=\"3\"/>\n<text x=\"" << L + 36 << "\" y=\""
-      << ly << "\" dominant-baseline=\"middle\">" << escape(groups[g].name) << " ("
-      << seeds(groups[g].runs.size()) << ")</text>\n";
+    legend.push_back({color, false, groups[g].name + " (" + seeds(groups[g].runs.size()) + ")"});
+    for (size_t i = 0; i < c.x.size(); ++i) drawn.push_back({px(c.x[i]), py(c.mean[i])});
+  }
+  // The legend goes last, on a white box, in the corner of the plot that covers the fewest drawn
+  // points (the top left when several tie), so that no line runs through its labels.
+  size_t longest = 0;
+  for (const LegendItem& item : legend) longest = std::max(longest, item.label.size());
+  const double lw = 40 + 6.6 * double(longest), lh = 8 + 16 * double(legend.size());
+  const double corners[4][2] = {{L + 4, T + 4},
+                                {W - R - 4 - lw, T + 4},
+                                {L + 4, H - B - 4 - lh},
+                                {W - R - 4 - lw, H - B - 4 - lh}};
+  size_t best = 0, fewest = SIZE_MAX;
+  for (size_t k = 0; k < 4; ++k) {
+    const auto [bx, by] = corners[k];
+    const size_t n = size_t(std::count_if(drawn.begin(), drawn.end(), [&](const auto& p) {
+      return p[0] >= bx && p[0] <= bx + lw && p[1] >= by && p[1] <= by + lh;
+    }));
+    if (n < fewest) best = k, fewest = n;
+  }
+  if (!legend.empty()) {
+    const auto [bx, by] = corners[best];
+    std::snprintf(buf, sizeof buf, "x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"", bx, by,
+                  lw, lh);
+    s << "<rect class=\"legend\" " << buf
+      << " fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
+    for (size_t i = 0; i < legend.size(); ++i) {
+      const double ly = by + 12 + 16 * double(i);
+      s << "<line x1=\"" << bx + 6 << "\" x2=\"" << bx + 26 << "\" y1=\"" << ly << "\" y2=\"" << ly
+        << "\" stroke=\"" << legend[i].color << "\" stroke-width=\"3\""
+        << (legend[i].dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n<text x=\"" << bx + 32
+        << "\" y=\"" << ly << "\" dominant-baseline=\"middle\">" << escape(legend[i].label)
+        << "</text>\n";
+    }
   }
   s << "</svg>\n";
   return s.str();

@@ -102,7 +102,9 @@ struct ReportSummary {
   };
   struct Difference {  // a - b, each group resampled on its own or paired by seed
     std::string a, b;
-    size_t seeds = 0;
+    size_t seeds = 0;    // pairs when by_seed, else a's seeds
+    size_t seeds_b = 0;  // b's seeds (unpaired; 0 when by_seed)
+    bool by_seed = false;
     double final = 0;
     Interval final_ci;
     double last10 = 0;
@@ -123,7 +125,9 @@ struct ReportSummary {
   int resamples = 0;
   std::vector<Group> groups;
   std::vector<Claim> claims;
-  std::vector<Difference> vs_still;  // each other group minus standing still, paired by seed
+  // Each other group minus standing still: paired by seed where the two ran the same seeds, else
+  // the difference of their means (e.g. standing still at one seed, the learners at five).
+  std::vector<Difference> vs_still;
   std::optional<Difference> difference, paired;  // of options.diff (or the only two groups)
   std::optional<Improvement> improvement;        // of the same two groups
   std::vector<std::string> unfinished;           // "DIR: K of N iterations"

@@ -347,6 +347,46 @@ TEST(Report, ReferencesAreLinesAndColumns) {
   EXPECT_EQ(md2.find("vs still"), std::string::npos) << md2;
 }
 
+// Standing still at one seed (as the claim sweeps run it) and the learners at three: every group
+// is still set against it, by the difference of the means (no seed set in common to pair by),
+// and the table says so; a group that ran standing still's seeds is paired.
+TEST(Report, EveryGroupIsSetAgainstStandingStillWhateverItsSeeds) {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_test_still_seeds";
+  fs::remove_all(root);
+  write_run(root / "runs" / "still-0", "zero-action", 0, {10}, 1);
+  write_run(root / "runs" / "oracle-0", "sac-oracle", 0, {10, 100}, 2);
+  for (int seed = 0; seed < 3; ++seed)  // finals 20, 21, 22: 11 over standing still on average
+    write_run(root / "runs" / ("pearl-" + std::to_string(seed)), "pearl", seed, {10, 20.0 + seed},
+              2);
+  const std::vector<ReportRun> runs = load_runs(std::vector<std::string>{(root / "runs").string()});
+  ReportOptions options;
+  options.resamples = 50;
+  options.claims = {"pearl>sac-oracle"};  // vs_still is made with the claims
+  const std::vector<ReportGroup> groups = group_runs(runs, options);
+  const ReportSummary s = summarize_report(groups, options);
+  ASSERT_EQ(s.vs_still.size(), 2u);
+  for (const auto& v : s.vs_still) {
+    if (v.a == "pearl") {
+      EXPECT_FALSE(v.by_seed);
+      EXPECT_EQ(v.seeds, 3u);
+      EXPECT_EQ(v.seeds_b, 1u);
+      EXPECT_DOUBLE_EQ(v.final, 11);
+      EXPECT_GE(v.final_ci.low, 10);  // standing still's one value: only pearl's seeds vary
+      EXPECT_LE(v.final_ci.high, 12);
+    } else {
+      EXPECT_EQ(v.a, "sac-oracle");
+      EXPECT_TRUE(v.by_seed);
+      EXPECT_EQ(v.seeds, 1u);
+      EXPECT_DOUBLE_EQ(v.final, 90);
+    }
+  }
+  const std::string page =
+      report_page(s, options, root.string(), (root / "runs").string(), "ocean report X");
+  EXPECT_NE(page.find("| pearl | 3 vs 1 | 11.00 |"), std::string::npos) << page;
+  EXPECT_NE(page.find("| sac-oracle | 1 pair | 90.00 |"), std::string::npos) << page;
+  EXPECT_EQ(report_json(s)["vs_still"].size(), 2u);
+}
+
 // The page's "Made by" line is a command a reader can paste: each word quoted as the shell needs.
 TEST(Report, ShellWordsQuoteWhatTheShellReads) {
   EXPECT_EQ(shell_word("--page"), "--page");
@@ -511,6 +551,30 @@ TEST(Report, ADivergedRunIsReportedAsDivergedWithItsLastValue) {
   EXPECT_EQ(j["groups"][0]["per_seed"][1],
             (nlohmann::json{{"seed", 1}, {"final", "nan"}, {"diverged", true}}));
   EXPECT_FALSE(report_svg(groups, options).empty());
+}
+
+// The legend is drawn last, on a white box, in a corner that no curve runs through: a curve
+// falling from the top left to the bottom right leaves the top right free.
+TEST(Report, TheLegendSitsInACornerTheCurvesLeaveFree) {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_test_legend";
+  fs::remove_all(root);
+  for (int seed = 0; seed < 2; ++seed) {
+    std::vector<double> falling;
+    for (int i = 0; i < 40; ++i) falling.push_back(100.0 - 2.5 * i + seed);
+    write_run(root / "runs" / ("pearl-" + std::to_string(seed)), "pearl", seed, falling, 40);
+  }
+  const std::vector<ReportRun> runs = load_runs(std::vector<std::string>{(root / "runs").string()});
+  ReportOptions options;
+  options.resamples = 50;
+  const std::string svg = report_svg(group_runs(runs, options), options);
+  const size_t at = svg.find("<rect class=\"legend\" x=\"");
+  ASSERT_NE(at, std::string::npos) << svg;
+  EXPECT_GT(at, svg.rfind("class=\"mean\""));  // over the curves, not under them
+  const double x = std::stod(svg.substr(at + std::string("<rect class=\"legend\" x=\"").size()));
+  const double y = std::stod(svg.substr(svg.find("y=\"", at) + 3));
+  EXPECT_GT(x, 380) << svg;  // the right half of a 760-wide figure
+  EXPECT_LT(y, 230) << svg;  // the top half of a 460-high one
+  EXPECT_NE(svg.find(">pearl (2 seeds)</text>"), std::string::npos) << svg;
 }
 
 }  // namespace

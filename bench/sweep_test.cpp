@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -340,12 +341,23 @@ TEST(LocalBackend, PrepareWritesTheSweepAndStartsNothing) {
       write_spec(dir, R"("axes": {"seed": [1, 2]}, "overrides": {"num_iterations": 2})");
   EXPECT_EQ(run_ocean({"sweep", spec.string(), "--prepare"}), 0);
   EXPECT_TRUE(fs::exists(dir / "sweep/sweep.json"));
+  std::map<std::string, std::string> prepared;
   for (const char* run : {"seed-1", "seed-2"}) {
     EXPECT_TRUE(fs::exists(dir / "sweep/runs" / run / "config.json")) << run;
     EXPECT_FALSE(fs::exists(dir / "sweep/runs" / run / "metrics.csv")) << run;
+    prepared[run] = slurp(dir / "sweep/runs" / run / "config.json");
   }
   EXPECT_EQ(run_ocean({"sweep", spec.string()}), 0);
   EXPECT_TRUE(fs::exists(dir / "sweep/runs/seed-2/metrics.csv"));
+  // The run leaves the config it was prepared with byte for byte (its run_dir relative to the
+  // sweep), whatever path the run was started by: `sweep run` on one run folder here.
+  EXPECT_EQ(slurp(dir / "sweep/runs/seed-1/config.json"), prepared["seed-1"]);
+  fs::remove_all(dir / "sweep/runs/seed-1");
+  fs::create_directories(dir / "sweep/runs/seed-1");
+  std::ofstream(dir / "sweep/runs/seed-1/config.json") << prepared["seed-1"];
+  EXPECT_EQ(run_ocean({"sweep", "run", (dir / "sweep/runs/seed-1").string()}), 0);
+  EXPECT_TRUE(fs::exists(dir / "sweep/runs/seed-1/metrics.csv"));
+  EXPECT_EQ(slurp(dir / "sweep/runs/seed-1/config.json"), prepared["seed-1"]);
 }
 
 // A sweep's size is counted from its axes before anything is expanded: 1000 x 1000 values (1e6

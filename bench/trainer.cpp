@@ -32,6 +32,19 @@ void write_json(const std::string& path, const nlohmann::json& j) {
   nn::write_file_atomic(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
+// Whether the JSON file at `path` is `config` but for its run_dir.
+bool same_but_run_dir(const std::string& path, nlohmann::json config) {
+  if (!std::filesystem::exists(path)) return false;
+  try {
+    nlohmann::json saved = nlohmann::json::parse(read_file(path));
+    saved.erase("run_dir");
+    config.erase("run_dir");
+    return saved == config;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
 // tasks.json must hold the task set that the config gives: it is what results files cite.
 void check_tasks_file(const std::string& path, const tasks::TaskSet& expected) {
   nlohmann::json saved;
@@ -188,7 +201,11 @@ Trainer::Trainer(Config config, bool fresh)
     nlohmann::json tasks_json;
     to_json(tasks_json, task_set_);
     write_json(config_.run_dir + "/tasks.json", tasks_json);
-    write_json(config_.run_dir + "/config.json", to_json(config_));
+    // A folder `ocean sweep` prepared holds this config already, its run_dir relative to the
+    // sweep: it stays byte for byte as the sweep wrote it.
+    const std::string path = config_.run_dir + "/config.json";
+    const nlohmann::json config = to_json(config_);
+    if (!same_but_run_dir(path, config)) write_json(path, config);
   }
 }
 
