@@ -1031,27 +1031,25 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       << "<polyline class=\"mean\" points=\"" << line << "\" fill=\"none\" stroke=\"" << color
       << "\" stroke-width=\"1.8\"/>\n";
     legend.push_back({color, false, groups[g].name + " (" + seeds(groups[g].runs.size()) + ")"});
-    for (size_t i = 0; i < c.x.size(); ++i) drawn.push_back({px(c.x[i]), py(c.mean[i])});
+    for (size_t i = 0; i < c.x.size(); ++i)
+      for (const double y : {c.low[i], c.mean[i], c.high[i]}) drawn.push_back({px(c.x[i]), py(y)});
   }
-  // The legend goes last, on a white box, in the corner of the plot that covers the fewest drawn
-  // points (the top left when several tie), so that no line runs through its labels.
+  // The legend goes last, on a white box, at the left or right edge of the plot where it covers
+  // the fewest drawn points (the highest such place, the left first), so that no line runs
+  // through its labels: in the middle when the curves lie low and reference lines run high.
   size_t longest = 0;
   for (const LegendItem& item : legend) longest = std::max(longest, item.label.size());
   const double lw = 40 + 6.6 * double(longest), lh = 8 + 16 * double(legend.size());
-  const double corners[4][2] = {{L + 4, T + 4},
-                                {W - R - 4 - lw, T + 4},
-                                {L + 4, H - B - 4 - lh},
-                                {W - R - 4 - lw, H - B - 4 - lh}};
-  size_t best = 0, fewest = SIZE_MAX;
-  for (size_t k = 0; k < 4; ++k) {
-    const auto [bx, by] = corners[k];
-    const size_t n = size_t(std::count_if(drawn.begin(), drawn.end(), [&](const auto& p) {
-      return p[0] >= bx && p[0] <= bx + lw && p[1] >= by && p[1] <= by + lh;
-    }));
-    if (n < fewest) best = k, fewest = n;
-  }
+  double bx = L + 4, by = T + 4;
+  size_t fewest = SIZE_MAX;
+  for (double y = T + 4; y + lh <= H - B - 4 + 1e-9; y += 8)
+    for (const double x : {L + 4, W - R - 4 - lw}) {
+      const size_t n = size_t(std::count_if(drawn.begin(), drawn.end(), [&](const auto& p) {
+        return p[0] >= x && p[0] <= x + lw && p[1] >= y && p[1] <= y + lh;
+      }));
+      if (n < fewest) bx = x, by = y, fewest = n;
+    }
   if (!legend.empty()) {
-    const auto [bx, by] = corners[best];
     std::snprintf(buf, sizeof buf, "x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"", bx, by,
                   lw, lh);
     s << "<rect class=\"legend\" " << buf

@@ -575,6 +575,25 @@ TEST(Report, TheLegendSitsInACornerTheCurvesLeaveFree) {
   EXPECT_GT(x, 380) << svg;  // the right half of a 760-wide figure
   EXPECT_LT(y, 230) << svg;  // the top half of a 460-high one
   EXPECT_NE(svg.find(">pearl (2 seeds)</text>"), std::string::npos) << svg;
+  // Flat curves at the bottom and the oracle's line at the top: the legend goes between them.
+  const fs::path low = fs::temp_directory_path() / "ocean_report_test_legend_low";
+  fs::remove_all(low);
+  for (int seed = 0; seed < 2; ++seed)
+    write_run(low / "runs" / ("pearl-" + std::to_string(seed)), "pearl", seed,
+              std::vector<double>(40, 0.0 + seed), 40);
+  write_run(low / "runs" / "oracle-0", "sac-oracle", 0, {100}, 1);
+  const std::string svg2 = report_svg(
+      group_runs(load_runs(std::vector<std::string>{(low / "runs").string()}), options), options);
+  const size_t at2 = svg2.find("<rect class=\"legend\" x=\"");
+  ASSERT_NE(at2, std::string::npos) << svg2;
+  const double y2 = std::stod(svg2.substr(svg2.find("y=\"", at2) + 3));
+  const double h2 = std::stod(svg2.substr(svg2.find("height=\"", at2) + 8));
+  const size_t line = svg2.find("class=\"reference\"");
+  ASSERT_NE(line, std::string::npos) << svg2;
+  const double oracle_y = std::stod(svg2.substr(svg2.find("y1=\"", line) + 4));
+  EXPECT_GT(y2, oracle_y) << svg2;  // below the oracle's line (near the top, 40)
+  EXPECT_LT(y2 + h2, 380) << svg2;  // above the curves (near the bottom, 410)
+  EXPECT_NE(svg2.find("sac-oracle (1 seed, final 100.00)"), std::string::npos) << svg2;
 }
 
 }  // namespace

@@ -20,11 +20,12 @@ verdicts() {
   python3 -c 'import json,sys
 for c in json.load(open(sys.argv[1])):
     i, p = c["improvement"], c["paired"]
-    if i is None or p is None:
+    if i is None:
         print("%s: %s %s %s -> %s" % (sys.argv[2], c["a"], c["kind"], c["b"], c["verdict"]))
         continue
-    print("%s: %s %s %s: P(A > B) %.2f [%.2f, %.2f], final %.2f -> %s" % (sys.argv[2], c["a"],
-          c["kind"], c["b"], i["probability"], i["ci"][0], i["ci"][1], p["final"], c["verdict"]))' \
+    paired = "paired final %.2f" % p["final"] if p else "not paired (other seeds)"
+    print("%s: %s %s %s: P(A > B) %.2f [%.2f, %.2f], %s -> %s" % (sys.argv[2], c["a"],
+          c["kind"], c["b"], i["probability"], i["ci"][0], i["ci"][1], paired, c["verdict"]))' \
     "$1/verdicts.json" "$1"
 }
 # claim DIR TITLE CLAIM...: the sweep DIR/spec.json (unless --report-only), then its page
