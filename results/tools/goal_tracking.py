@@ -49,7 +49,11 @@ if __name__ == "__main__":
             del args[i:i + 2]
     if len(args) != 2:
         sys.exit(__doc__.splitlines()[-1])
+    try:
+        result = tracking(*args, opts["--vel"], opts["--settle"])
+    except (OSError, KeyError, ValueError, IndexError) as e:  # a missing file, column or task
+        sys.exit(f"goal_tracking.py: {' '.join(args)}: {type(e).__name__}: {e}")
     print("| trajectory | stages | slope | correlation | mean abs(v - goal) | mean v |")
     print("|---|---|---|---|---|---|")
-    for index, (n, slope, corr, err, mean_v) in tracking(*args, opts["--vel"], opts["--settle"]).items():
+    for index, (n, slope, corr, err, mean_v) in result.items():
         print(f"| {index} | {n} | {slope:.3f} | {corr:.3f} | {err:.3f} | {mean_v:.3f} |")
