@@ -1,0 +1,42 @@
+#!/bin/bash
+# Sweep paper-small-humanoid-multi-goal-2: array task i runs runs[i] with `ocean sweep run`, which skips a
+# finished run and resumes a killed one from its checkpoint. Written by `ocean sweep SPEC
+# --backend slurm`, which submits it from this folder; by hand (e.g. on a cluster):
+#   cd THIS_FOLDER && OCEAN=path/to/ocean sbatch --array=0-21 sweep.sbatch
+# OCEAN names the ocean binary (default: ocean on PATH). Each run's output goes to
+# runs/NAME/stdout.log and stderr.log, Slurm's own messages to slurm/JOB_TASK.out.
+#SBATCH --job-name=paper-small-humanoid-multi-goal-2
+#SBATCH --cpus-per-task=1
+#SBATCH --time=06:00:00
+#SBATCH --mem=6G
+#SBATCH --output=slurm/%A_%a.out
+runs=(
+  seed-0_agent-ocean
+  seed-0_agent-pearl
+  seed-0_agent-sac-oracle
+  seed-0_agent-zero-action
+  seed-0_agent-stochastic-pearl
+  seed-0_agent-sac
+  seed-1_agent-ocean
+  seed-1_agent-pearl
+  seed-1_agent-sac-oracle
+  seed-1_agent-stochastic-pearl
+  seed-1_agent-sac
+  seed-2_agent-ocean
+  seed-2_agent-pearl
+  seed-2_agent-sac-oracle
+  seed-2_agent-stochastic-pearl
+  seed-2_agent-sac
+  seed-3_agent-ocean
+  seed-3_agent-pearl
+  seed-3_agent-stochastic-pearl
+  seed-4_agent-ocean
+  seed-4_agent-pearl
+  seed-4_agent-stochastic-pearl
+)
+run=runs/${runs[$SLURM_ARRAY_TASK_ID]}
+rm -f "$run/exit_code"
+"${OCEAN:-ocean}" sweep run "$run" >>"$run/stdout.log" 2>>"$run/stderr.log"
+rc=$?
+echo "$rc" >"$run/exit_code"
+exit "$rc"
