@@ -2,7 +2,7 @@
 # Sweep paper-small-cheetah-multi-vel-m1-3: array task i runs runs[i] with `ocean sweep run`, which skips a
 # finished run and resumes a killed one from its checkpoint. Written by `ocean sweep SPEC
 # --backend slurm`, which submits it from this folder; by hand (e.g. on a cluster):
-#   cd THIS_FOLDER && OCEAN=path/to/ocean sbatch --array=0-21 sweep.sbatch
+#   cd THIS_FOLDER && OCEAN=path/to/ocean sbatch --array=0-25 sweep.sbatch
 # OCEAN names the ocean binary (default: ocean on PATH). Each run's output goes to
 # runs/NAME/stdout.log and stderr.log, Slurm's own messages to slurm/JOB_TASK.out.
 #SBATCH --job-name=paper-small-cheetah-multi-vel-m1-3
@@ -33,6 +33,10 @@ runs=(
   seed-4_agent-ocean
   seed-4_agent-pearl
   seed-4_agent-stochastic-pearl
+  seed-1_agent-zero-action
+  seed-2_agent-zero-action
+  seed-3_agent-zero-action
+  seed-4_agent-zero-action
 )
 run=runs/${runs[$SLURM_ARRAY_TASK_ID]}
 rm -f "$run/exit_code"
