@@ -149,6 +149,10 @@ across $M/across-tasks-1x $M/cheetah-multi-vel/reduced $M/cheetah-multi-direc/re
   $M/humanoid-multi-direc/reduced $M/humanoid-multi-goal/reduced -- "${ACROSS[@]}"
 across $M/across-tasks-4x $M/cheetah-multi-direc/reduced-4x $M/humanoid-multi-direc/reduced-4x \
   -- "${ACROSS[@]}"
+# The same over the two cheetah tasks at the paper protocol with small networks (issue 23; RL2 at
+# its own budget from each task's rl2/ folder).
+across $M/across-tasks-small $M/cheetah-multi-vel/small $M/cheetah-multi-vel/rl2 \
+  $M/cheetah-multi-direc/small $M/cheetah-multi-direc/rl2 -- "${ACROSS[@]}"
 # The project's own studies (results/studies/, older than the claims) and the calibration of the
 # reduced scale (results/calibration/): each folder's page as a claim's. What the scripts beside
 # this one print about a folder goes to DIR/diagnostics.md, which DIR/reading.md links.
