@@ -258,13 +258,13 @@ std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const Re
   };
   const auto sa = by_seed(a), sb = by_seed(b);
   std::array<std::vector<double>, 2> d;
-  if (sa.empty() || sa.size() != sb.size()) return d;
-  for (const auto& [seed, i] : sa) {
-    const auto j = sb.find(seed);
-    if (j == sb.end()) return {};
-    d[0].push_back(a.final_values[i] - b.final_values[j->second]);
-    d[1].push_back(a.last10[i] - b.last10[j->second]);
-  }
+  for (const auto& [seed, i] : sa)
+    if (const auto j = sb.find(seed); j != sb.end()) {
+      d[0].push_back(a.final_values[i] - b.final_values[j->second]);
+      d[1].push_back(a.last10[i] - b.last10[j->second]);
+    }
+  const bool same = d[0].size() == sa.size() && d[0].size() == sb.size();
+  if (!same && d[0].size() < 2) return {};  // one shared seed of several: no interval to draw
   return d;
 }
 
@@ -347,11 +347,15 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
   }
   const ReportGroup* still = group_of_agent(groups, "zero-action");
   const ReportGroup* oracle = group_of_agent(groups, "sac-oracle");
-  for (ReportSummary::Group& row : s.groups) {
-    if (still == nullptr) break;
-    row.vs_still = row.final_mean - mean(still->final_values);
-    if (oracle != nullptr)
-      row.of_oracle = row.vs_still / (mean(oracle->final_values) - mean(still->final_values));
+  // Over the seeds a group shares with standing still where paired_by_seed pairs them (standing
+  // still's return depends on the task set, and so on the seed), else the difference of the means.
+  const auto over_still = [&](const ReportGroup& g) {
+    const auto paired = paired_by_seed(g, *still);
+    return paired[0].empty() ? mean(g.final_values) - mean(still->final_values) : mean(paired[0]);
+  };
+  for (size_t k = 0; k < s.groups.size() && still != nullptr; ++k) {
+    s.groups[k].vs_still = over_still(groups[k]);
+    if (oracle != nullptr) s.groups[k].of_oracle = s.groups[k].vs_still / over_still(*oracle);
   }
   std::vector<std::string> diff = options.diff;
   if (diff.empty() && groups.size() == 2) diff = {groups[0].name, groups[1].name};
@@ -667,7 +671,10 @@ std::string report_markdown(const ReportSummary& s) {
     md << per_seed << " |\n";
   }
   if (refs)
-    md << "\nvs still = final minus standing still's (the zero-action group)"
+    md << "\nvs still = final minus standing still's (the zero-action group), seed by seed over "
+          "the "
+          "seeds the two share where they ran the same seeds or share at least two (a seed's runs "
+          "share its task set), else the difference of the means"
        << (oracle ? "; of oracle gain = (final - still) / (oracle - still), the fraction of the "
                     "oracle's gain over standing still a group closes"
                   : "")
@@ -876,7 +883,8 @@ std::string report_page(const ReportSummary& s, const ReportOptions& options,
   }
   if (!s.vs_still.empty()) {
     w << "\nEach group against standing still (`zero-action`): did it learn anything? Paired by "
-         "seed where the two ran the same seeds (a seed's runs share its task set), else the "
+         "seed on the seeds the two share, where they ran the same seeds or share at least two (a "
+         "seed's runs share its task set), else the "
          "difference of the two means, each group's seeds resampled on their own.\n\n"
          "| group | seeds | final - still | 95% CI | last-10 - still | 95% CI |\n"
          "|---|---|---|---|---|---|\n";

@@ -387,6 +387,66 @@ TEST(Report, EveryGroupIsSetAgainstStandingStillWhateverItsSeeds) {
   EXPECT_EQ(report_json(s)["vs_still"].size(), 2u);
 }
 
+// Standing still's return depends on the task set (Multi-Vel: -|v - goal|), so the oracle at seeds
+// 0-2 is set against standing still at the same seeds, not against the mean of its seeds 0-4: here
+// 100 over it on every seed, where the means would say 90. One shared seed of several pairs
+// nothing.
+TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_test_shared_seeds";
+  fs::remove_all(root);
+  for (int seed = 0; seed < 5; ++seed) {
+    const double still = -10.0 * seed;  // the seed's task set sets standing still's return
+    write_run(root / "runs" / ("still-" + std::to_string(seed)), "zero-action", seed, {still}, 1);
+    write_run(root / "runs" / ("pearl-" + std::to_string(seed)), "pearl", seed, {still, still + 20},
+              2);
+    if (seed < 3)
+      write_run(root / "runs" / ("oracle-" + std::to_string(seed)), "sac-oracle", seed,
+                {still, still + 100}, 2);
+    if (seed == 4 || seed == 2)  // shares seed 2 only with the oracle, seeds 2 and 4 with still
+      write_run(root / "runs" / ("sac-" + std::to_string(seed)), "sac", seed, {still, still + 5},
+                2);
+  }
+  const std::vector<ReportRun> runs = load_runs(std::vector<std::string>{(root / "runs").string()});
+  ReportOptions options;
+  options.resamples = 50;
+  options.claims = {"pearl>sac-oracle"};
+  const std::vector<ReportGroup> groups = group_runs(runs, options);
+  const ReportGroup* oracle = group_of_agent(groups, "sac-oracle");
+  const ReportGroup* still = group_of_agent(groups, "zero-action");
+  const ReportGroup* sac = group_of_agent(groups, "sac");
+  ASSERT_TRUE(oracle && still && sac);
+  EXPECT_EQ(paired_by_seed(*oracle, *still)[0], (std::vector<double>{100, 100, 100}));
+  EXPECT_TRUE(paired_by_seed(*sac, *oracle)[0].empty());  // seed 2 alone
+  EXPECT_EQ(paired_by_seed(*sac, *still)[0], (std::vector<double>{5, 5}));
+  const ReportSummary s = summarize_report(groups, options);
+  for (const auto& g : s.groups) {
+    if (g.name == "sac-oracle") {
+      EXPECT_DOUBLE_EQ(g.vs_still, 100) << "the means say 90";
+    } else if (g.name == "pearl") {
+      EXPECT_DOUBLE_EQ(g.of_oracle, 0.2);
+    } else if (g.name == "sac") {
+      EXPECT_DOUBLE_EQ(g.vs_still, 5) << "the means say -5";
+    }
+  }
+  for (const auto& v : s.vs_still) {
+    EXPECT_TRUE(v.by_seed) << v.a;
+    if (v.a == "sac-oracle") {
+      EXPECT_EQ(v.seeds, 3u);
+      EXPECT_DOUBLE_EQ(v.final, 100);
+    }
+  }
+  // The claim pearl (0-4) > the oracle (0-2) is paired on seeds 0-2: -80 each.
+  const ReportSummary one = [&] {
+    ReportOptions o = options;
+    o.claims.clear();
+    o.diff = {"pearl", "sac-oracle"};
+    return summarize_report(groups, o);
+  }();
+  ASSERT_TRUE(one.paired.has_value());
+  EXPECT_EQ(one.paired->seeds, 3u);
+  EXPECT_DOUBLE_EQ(one.paired->final, -80);
+}
+
 // The page's "Made by" line is a command a reader can paste: each word quoted as the shell needs.
 TEST(Report, ShellWordsQuoteWhatTheShellReads) {
   EXPECT_EQ(shell_word("--page"), "--page");
