@@ -126,6 +126,10 @@ paper_small() {
 }
 paper_small results/paper/main_figure/cheetah-multi-direc Cheetah-Multi-Direc
 paper_small results/paper/main_figure/cheetah-multi-vel "Cheetah-Multi-Vel(-1, 3)"
+# The point-robot table at the paper protocol with small networks (presets/paper-small/_point-robot.json).
+claim results/paper/point_robot_table/small \
+  "Point-robot table, the paper protocol with small networks (paper-small: 500 its, 500,000 updates)" \
+  'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
 # across OUT DIR... -- CLAIM...: a claim's tasks together (`ocean report --across task`): each
 # task's final values normalised between its standing still and its oracle, the IQM pooled over
 # the tasks and P(A > B) averaged over them, with stratified intervals; OUT/test_return-across-task.md.
