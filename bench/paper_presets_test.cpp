@@ -211,15 +211,20 @@ TEST(PaperPresets, EachSetsItsExperimentsKeys) {
   for (const auto& [name, parts] : expected) EXPECT_TRUE(found.count(name)) << name << " missing";
 }
 
-// The small-network presets (results/presets/paper-small/): one per paper preset of the cheetah
-// and the humanoid (RL2, ProMP and E-MAML keep their own reference's sizes), each equal to its
-// paper preset except
-// the shrink: widths, depths, rows per update, context and the learning rate, the same for all.
+// The small-network presets (results/presets/paper-small/): one per paper preset of the cheetah,
+// the humanoid and the point robot (RL2, ProMP and E-MAML keep their own reference's sizes), each
+// equal to its paper preset except the shrink: widths, depths, rows per update, context and the
+// learning rate, the same for all agents of a robot. The point robot's paper preset (PEARL's) has
+// 16 tasks of 256 rows and 1024 context rows, so halving gives 8 x 128 and 512 (its sparse reward
+// keeps four context rows per RL row); its PEARL agents have no local latent to shrink.
 TEST(PaperPresets, TheSmallOnesChangeOnlyTheShrink) {
-  const json shrink = {
+  const json mujoco_shrink = {
       {"net_size", 64},     {"net_depth", 2},  {"encoder_size", 64}, {"encoder_depth", 2},
       {"local_hidden", 64}, {"meta_batch", 5}, {"batch_size", 128},  {"embedding_batch_size", 128},
       {"lr", 1e-3}};
+  const json point_shrink = {
+      {"net_size", 64},  {"net_depth", 2},    {"encoder_size", 64},          {"encoder_depth", 2},
+      {"meta_batch", 8}, {"batch_size", 128}, {"embedding_batch_size", 512}, {"lr", 1e-3}};
   const fs::path small = fs::path(OCEAN_PAPER_PRESETS_DIR).parent_path() / "paper-small";
   std::set<std::string> found;
   for (const auto& entry : fs::directory_iterator(small)) {
@@ -233,6 +238,7 @@ TEST(PaperPresets, TheSmallOnesChangeOnlyTheShrink) {
     json got = to_json(c),
          paper =
              to_json(load_config((fs::path(OCEAN_PAPER_PRESETS_DIR) / (name + ".json")).string()));
+    const json& shrink = name.rfind("point", 0) == 0 ? point_shrink : mujoco_shrink;
     for (auto it = shrink.begin(); it != shrink.end(); ++it) {
       EXPECT_EQ(got.at(it.key()), it.value()) << it.key();
       got.erase(it.key());
@@ -247,7 +253,8 @@ TEST(PaperPresets, TheSmallOnesChangeOnlyTheShrink) {
   for (const auto& entry : fs::directory_iterator(OCEAN_PAPER_PRESETS_DIR)) {
     const std::string name = entry.path().stem().string();
     if (name[0] == '_' || entry.path().extension() != ".json") continue;
-    if (name.rfind("cheetah", 0) == 0 || name.rfind("humanoid", 0) == 0) {
+    if (name.rfind("cheetah", 0) == 0 || name.rfind("humanoid", 0) == 0 ||
+        name.rfind("point", 0) == 0) {
       const bool own_sizes =
           name.ends_with("-rl2") || name.ends_with("-promp") || name.ends_with("-emaml");
       EXPECT_EQ(found.count(name), own_sizes ? 0u : 1u) << name;
