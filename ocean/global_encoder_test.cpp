@@ -1,8 +1,10 @@
 // The global encoder: belief from context, reset to the prior, online context equal to the same
-// rows given at once, and the context-width error.
+// rows given at once, the context-width error, and each latent family learning two tasks apart.
 #include "ocean/global_encoder.h"
 
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 namespace ocean {
 namespace {
@@ -39,6 +41,58 @@ TEST(GlobalEncoder, ContextRowLayout) {
   write_context_row(obs, act, 9.f, next, 2, 1, true, row);
   const float expect[6] = {1, 2, 3, 9, 4, 5};
   for (int i = 0; i < 6; ++i) EXPECT_EQ(row[i], expect[i]);
+}
+
+// Trains the encoder and a small head on two tasks whose context rows say which task they are
+// (first column: the task's sign s = +-1 on one row in `informative_every`, 0 on the others;
+// then noise), the head reading a draw of z and regressing s, plus kl_lambda times the KL summed
+// over the tasks, as PEARL's loss. Returns the head's squared error over the last 50 of `steps`
+// updates: about 1 when z carries nothing of the task (the head predicts 0), about 0 when it
+// tells the tasks apart.
+double fit_two_tasks(const char* latent, int informative_every, int steps, double kl_lambda) {
+  Rng rng(7);
+  constexpr int kTasks = 2, kContexts = 64, kWidth = 4;
+  GlobalEncoder enc(LatentSpace::from_json(nlohmann::json::parse(latent)), Product::kWeighted,
+                    kWidth, 32, 2, 1e-3, rng);
+  nn::Mlp<float> head({enc.space().sample_width(), 32, 1}, nn::Activation::kRelu, rng, "head");
+  nn::Adam<float> head_adam(head.params(), {.lr = 1e-3});
+  nn::Mat context(kTasks * kContexts, kWidth), target(kTasks, 1);
+  double late = 0;
+  for (int step = 0; step < steps; ++step) {
+    for (int t = 0; t < kTasks; ++t) {
+      const float sign = (step + t) % 2 ? 1.f : -1.f;  // which task is first changes every step
+      target(t, 0) = sign;
+      for (int i = 0; i < kContexts; ++i) {
+        const int r = t * kContexts + i;
+        context(r, 0) = i % informative_every == 0 ? sign : 0.f;
+        for (int c = 1; c < kWidth; ++c) context(r, c) = float(rng.uniform(-1, 1));
+      }
+    }
+    nn::Tape<float> tape;
+    const GlobalEncoder::Posteriors p =
+        enc.posteriors(tape, context, kTasks, kContexts, GlobalKl::kAggregate);
+    const nn::Var z = enc.space().sample(tape, p.q, rng);
+    const nn::Var mse = tape.mean(tape.square(tape.sub(head.forward(tape, z), tape.input(target))));
+    const nn::Var loss = tape.add(mse, tape.affine(p.kl, float(kl_lambda)));
+    enc.zero_grad();
+    head_adam.zero_grad();
+    tape.backward(loss);
+    enc.step(0);
+    head_adam.step();
+    if (step >= steps - 50) late += tape.scalar(mse) / 50;
+  }
+  return late;
+}
+
+// Every family's posterior carries the task when every context row says it: a fault in a
+// family's product, sampler or gradient would leave z uninformative (error about 1).
+TEST(GlobalEncoder, EachFamilyLearnsTwoTasksApart) {
+  for (const char* latent : {R"([{"family":"gaussian","groups":1,"dim":6}])",
+                             R"([{"family":"dirichlet","groups":3,"dim":2}])",
+                             R"([{"family":"categorical","groups":3,"dim":2}])"}) {
+    SCOPED_TRACE(latent);
+    EXPECT_LT(fit_two_tasks(latent, 1, 600, 0.1), 0.5);
+  }
 }
 
 }  // namespace

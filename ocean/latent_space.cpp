@@ -19,6 +19,10 @@ using json = nlohmann::json;
 
 namespace {
 
+// Added to each context's categorical probabilities before the product takes their log, as
+// OCEAN's code (eps 1e-11).
+constexpr double kCategoricalFloor = 1e-11;
+
 constexpr LatentFamily kFamilies[] = {LatentFamily::kGaussian, LatentFamily::kCategorical,
                                       LatentFamily::kDirichlet, LatentFamily::kLogitNormal};
 
@@ -239,8 +243,11 @@ Posterior LatentSpace::product(Tape<T>& tape, Var outputs, int tasks, int contex
         break;
       }
       case LatentFamily::kCategorical: {
-        // normalise(exp(sum_i log p_i)), or of the mean of the logs when weighted.
-        const Var logs = tape.matmul(pool, e.a);  // (T, w)
+        // normalise(exp(sum_i log(p_i + 1e-11))), or of the mean of the logs when weighted
+        // (REFERENCE.md section 3): the floor keeps one context from outweighing about 25 nats
+        // of the others' evidence.
+        const Var floored = tape.log(tape.affine(tape.exp(e.a), T(1), T(kCategoricalFloor)));
+        const Var logs = tape.matmul(pool, floored);  // (T, w)
         p.a = dist::group_log_softmax(tape, weighted ? tape.affine(logs, T(1) / n) : logs, b.dim);
         break;
       }

@@ -139,6 +139,10 @@ TEST(LatentSpace, CategoricalProductMatchesBruteForce) {
   Rng rng(4);
   M out(2 * 4, 6);  // 2 tasks x 4 contexts
   nn::fill_uniform<double>(out, -2.0, 2.0, rng);
+  // One context of task 1 all but rules out its first category (p about e^-80): the floor
+  // 1e-11 of OCEAN's product caps its weight at about 25 nats; without it the product's
+  // log-probability of that category would be 55 nats lower (14 when weighted).
+  out(4, 0) = -40, out(4, 1) = 40;
   for (Product how : {Product::kPlain, Product::kWeighted}) {
     TapeD t;
     const Posterior q = space.product(t, t.input(out), 2, 4, how);
@@ -148,13 +152,15 @@ TEST(LatentSpace, CategoricalProductMatchesBruteForce) {
         double prod[3] = {1, 1, 1}, z = 0;
         for (int i = 0; i < 4; ++i) {
           const auto logits = out.row(task * 4 + i).segment(g * 3, 3).array();
-          const Eigen::Array3d p = logits.exp() / logits.exp().sum();
+          const Eigen::Array3d p = logits.exp() / logits.exp().sum() + 1e-11;
           for (int k = 0; k < 3; ++k)
             prod[k] *= how == Product::kPlain ? p(k) : std::pow(p(k), 0.25);  // exponent 1 / n
         }
         for (double v : prod) z += v;
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < 3; ++k) {
           EXPECT_NEAR(std::exp(log_p(task, g * 3 + k)), prod[k] / z, 1e-12);
+          EXPECT_NEAR(log_p(task, g * 3 + k), std::log(prod[k] / z), 1e-9);
+        }
       }
     }
   }
