@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 
 namespace ocean {
 namespace {
@@ -85,13 +86,24 @@ double fit_two_tasks(const char* latent, int informative_every, int steps, doubl
 }
 
 // Every family's posterior carries the task when every context row says it: a fault in a
-// family's product, sampler or gradient would leave z uninformative (error about 1).
+// family's product, sampler or gradient would leave z uninformative (error about 1). So do the
+// Gaussian and the Dirichlet when one row in 64 does (as the sparse point robot's few rewarded
+// steps); the categorical does not, by OCEAN's floor: log(p_i + 1e-11) caps one row's evidence at
+// about 25 nats, 0.4 once the weighted product averages it over 64 rows (without the floor its
+// error here was 0.19). The errors are printed.
 TEST(GlobalEncoder, EachFamilyLearnsTwoTasksApart) {
   for (const char* latent : {R"([{"family":"gaussian","groups":1,"dim":6}])",
                              R"([{"family":"dirichlet","groups":3,"dim":2}])",
                              R"([{"family":"categorical","groups":3,"dim":2}])"}) {
     SCOPED_TRACE(latent);
-    EXPECT_LT(fit_two_tasks(latent, 1, 600, 0.1), 0.5);
+    for (const int every : {1, 64}) {
+      const double error = fit_two_tasks(latent, every, 1500, 0.1);
+      std::printf("%s, one informative row in %d: error %.4f\n", latent, every, error);
+      if (every == 64 && std::string(latent).find("categorical") != std::string::npos)
+        EXPECT_GT(error, 0.5) << "the floor should cap a single row's evidence";
+      else
+        EXPECT_LT(error, 0.5) << "one informative row in " << every;
+    }
   }
 }
 
