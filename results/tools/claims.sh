@@ -107,7 +107,8 @@ study results/studies/late_start/spec.json results/studies/late_start \
   results/studies/late_start/sweep $FB/sweep --claim 'pearl-dirichlet=pearl'
 # paper_small TASK_DIR TASK: the task's paper-small folder (TASK_DIR/small) with RL2 at its own
 # budget (ProMP's settings, 50.1M env steps; TASK_DIR/rl2) as a dashed line at its final value,
-# as the paper draws the on-policy baselines.
+# as the paper draws the on-policy baselines. With --report-only, while a claimed agent has no run
+# with rows yet (the humanoid), the page shows the runs made, without claims or RL2.
 paper_small() {
   local dir=$1
   $only || "$OCEAN" sweep "$dir/rl2/spec.json" --jobs "${JOBS:-2}"
@@ -115,7 +116,10 @@ paper_small() {
   for a in small/sweep/runs/*_agent-ocean small/sweep/runs/*_agent-pearl \
     small/sweep/runs/*_agent-stochastic-pearl rl2/sweep/runs/*; do
     if $only && ! compgen -G "$dir/$a/metrics.csv" >/dev/null; then
-      echo "$2 paper-small: no page until every claimed agent has a run with rows ($a)" >&2
+      echo "$2 paper-small: no claims until every claimed agent has a run with rows ($a)" >&2
+      study "$dir/small/spec.json" "$dir/small" \
+        "$2, the paper protocol with small networks (paper-small; the runs made so far): test return" \
+        "$dir/small/sweep"
       return
     fi
   done
@@ -129,7 +133,10 @@ paper_small results/paper/main_figure/cheetah-multi-vel "Cheetah-Multi-Vel(-1, 3
 # The point-robot table at the paper protocol with small networks (presets/paper-small/_point-robot.json).
 claim results/paper/point_robot_table/small \
   "Point-robot table, the paper protocol with small networks (paper-small: 500 its, 500,000 updates)" \
-  'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
+  'dirichlet>gaussian' 'gaussian>categorical-floor' 'dirichlet>categorical-floor'
+# Claim 4, Humanoid-Multi-Direc, after the cheap point-robot table: a humanoid run is 2.5-3
+# core-hours here (results/PAPER.md, "The claims"); its page shows the runs made so far.
+paper_small results/paper/main_figure/humanoid-multi-direc Humanoid-Multi-Direc
 # across OUT DIR... -- CLAIM...: a claim's tasks together (`ocean report --across task`): each
 # task's final values normalised between its standing still and its oracle, the IQM pooled over
 # the tasks and P(A > B) averaged over them, with stratified intervals; OUT/test_return-across-task.md.
