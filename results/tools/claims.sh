@@ -55,33 +55,33 @@ study() {
 MAIN=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
       'rl2>pearl')
 claim results/paper/main_figure/cheetah-multi-vel/reduced \
-  "Cheetah-Multi-Vel(-1, 3), 1x budget (65 its, 26,000 updates)" "${MAIN[@]}"
+  "Cheetah-Multi-Vel(-1, 3), oracle-calibrated reduced scale, 1x budget (65 its, 26,000 updates)" "${MAIN[@]}"
 claim results/paper/main_figure/cheetah-multi-direc/reduced \
-  "Cheetah-Multi-Direc, 1x budget (15 its, 6,000 updates)" "${MAIN[@]}"
+  "Cheetah-Multi-Direc, oracle-calibrated reduced scale, 1x budget (15 its, 6,000 updates)" "${MAIN[@]}"
 claim results/paper/main_figure/cheetah-multi-direc/reduced-4x \
-  "Cheetah-Multi-Direc, 4x budget (60 its, 24,000 updates)" "${MAIN[@]}"
+  "Cheetah-Multi-Direc, oracle-calibrated reduced scale, 4x budget (60 its, 24,000 updates)" "${MAIN[@]}"
 claim results/paper/cheetah_fwd_back/reduced \
-  "Cheetah-Fwd-Back, 1x budget (35 its, 14,000 updates)" 'ocean=pearl' "${MAIN[@]}"
+  "Cheetah-Fwd-Back, oracle-calibrated reduced scale, 1x budget (35 its, 14,000 updates)" 'ocean=pearl' "${MAIN[@]}"
 HUMANOID=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
           'pearl>rl2')
 ABLATIONS=('ocean>ocean-rnn' 'ocean-rnn>pearl' 'ocean>ocean-no-global' 'stochastic-pearl=pearl')
 claim results/paper/main_figure/humanoid-multi-direc/reduced \
-  "Humanoid-Multi-Direc, 1x budget (10 its, 4,000 updates): main figure and ablations" \
+  "Humanoid-Multi-Direc, oracle-calibrated reduced scale, 1x budget (10 its, 4,000 updates): main figure and ablations" \
   "${HUMANOID[@]}" "${ABLATIONS[@]}"
 claim results/paper/main_figure/humanoid-multi-direc/reduced-4x \
-  "Humanoid-Multi-Direc, 4x budget (40 its, 16,000 updates): main figure and ablations" \
+  "Humanoid-Multi-Direc, oracle-calibrated reduced scale, 4x budget (40 its, 16,000 updates): main figure and ablations" \
   "${HUMANOID[@]}" "${ABLATIONS[@]}"
 claim results/paper/main_figure/humanoid-multi-goal/reduced \
-  "Humanoid-Multi-Goal (radius 2), 1x budget (35 its, 14,000 updates)" "${HUMANOID[@]}"
+  "Humanoid-Multi-Goal (radius 2), oracle-calibrated reduced scale, 1x budget (35 its, 14,000 updates)" "${HUMANOID[@]}"
 claim results/paper/appendix/cheetah-multi-direc-complex/reduced \
-  "Cheetah-Multi-Direc-Complex (appendix), 1x budget (40 its, 16,000 updates)" 'ocean>pearl'
+  "Cheetah-Multi-Direc-Complex (appendix), oracle-calibrated reduced scale, 1x budget (40 its, 16,000 updates)" 'ocean>pearl'
 claim results/paper/appendix/cheetah-multi-vel-0-5/reduced \
-  "Cheetah-Multi-Vel(0, 5) (appendix), 1x budget (415 its, 166,000 updates)" 'ocean=pearl'
+  "Cheetah-Multi-Vel(0, 5) (appendix), oracle-calibrated reduced scale, 1x budget (415 its, 166,000 updates)" 'ocean=pearl'
 claim results/paper/appendix/humanoid-multi-goal-0.5/reduced \
-  "Humanoid-Multi-Goal-r, radius 0.5 (appendix), 1x budget of radius 2 (35 its, 14,000 updates)" \
+  "Humanoid-Multi-Goal-r, radius 0.5 (appendix), oracle-calibrated reduced scale, 1x budget of radius 2 (35 its, 14,000 updates)" \
   'ocean>pearl'
 claim results/paper/point_robot_table/reduced \
-  "Point-robot table, sparse Dirichlet goals, 1x budget (80 its, 20,000 updates)" \
+  "Point-robot table, sparse Dirichlet goals, oracle-calibrated reduced scale, 1x budget (80 its, 20,000 updates)" \
   'dirichlet>gaussian' 'gaussian>categorical' 'dirichlet>categorical'
 # Issue 26: goal-switch times drawn per episode (results/studies/switch_times/).
 claim results/studies/switch_times/point-robot \
