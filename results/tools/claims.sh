@@ -44,12 +44,13 @@ claim() {
 }
 # study SPEC DIR TITLE REPORT_ARG...: the sweep SPEC (unless --report-only), then DIR's page,
 # `ocean report REPORT_ARG... --out DIR --title TITLE --page` (REPORT_ARG: the run folders, first
-# the sweep whose log the page shows, then ocean report's options).
+# the sweep whose log the page shows, then ocean report's options; CURVES as in claim).
 study() {
   local spec=$1 dir=$2 title=$3
   shift 3
   $only || "$OCEAN" sweep "$spec" --jobs "${JOBS:-2}"
-  "$OCEAN" report "$@" --out "$dir" --title "$title" --page --spec "$spec" >/dev/null
+  "$OCEAN" report "$@" --out "$dir" --title "$title" ${CURVES:+--curves "$CURVES"} --page \
+    --spec "$spec" >/dev/null
   verdicts "$dir"
 }
 MAIN=('ocean>best(pearl,stochastic-pearl,rl2)' 'ocean>pearl' 'ocean>rl2' 'ocean>stochastic-pearl'
@@ -107,7 +108,8 @@ study results/studies/late_start/spec.json results/studies/late_start \
   results/studies/late_start/sweep $FB/sweep --claim 'pearl-dirichlet=pearl'
 # paper_small TASK_DIR TASK: the task's paper-small folder (TASK_DIR/small) with RL2 at its own
 # budget (ProMP's settings, 50.1M env steps; TASK_DIR/rl2) as a dashed line at its final value,
-# as the paper draws the on-policy baselines. With --report-only, while a claimed agent has no run
+# as the paper draws the on-policy baselines; the oracle is drawn as a curve, to show how fast the
+# controller alone learns at this scale. With --report-only, while a claimed agent has no run
 # with rows yet (the humanoid), the page shows the runs made, without claims or RL2.
 paper_small() {
   local dir=$1
@@ -117,13 +119,13 @@ paper_small() {
     small/sweep/runs/*_agent-stochastic-pearl rl2/sweep/runs/*; do
     if $only && ! compgen -G "$dir/$a/metrics.csv" >/dev/null; then
       echo "$2 paper-small: no claims until every claimed agent has a run with rows ($a)" >&2
-      study "$dir/small/spec.json" "$dir/small" \
+      CURVES=sac-oracle study "$dir/small/spec.json" "$dir/small" \
         "$2, the paper protocol with small networks (paper-small; the runs made so far): test return" \
         "$dir/small/sweep"
       return
     fi
   done
-  study "$dir/small/spec.json" "$dir/small" \
+  CURVES=sac-oracle study "$dir/small/spec.json" "$dir/small" \
     "$2, the paper protocol with small networks (paper-small; RL2 at its own budget, dashed): test return" \
     "$dir/small/sweep" "$dir/rl2/sweep" --lines rl2 \
     --claim 'ocean>pearl' --claim 'ocean>stochastic-pearl' --claim 'ocean>rl2'
