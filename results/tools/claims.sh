@@ -107,13 +107,15 @@ study results/studies/late_start/spec.json results/studies/late_start \
   "PEARL with OCEAN's Dirichlet global latent on Cheetah-Fwd-Back paper-small (the late start)" \
   results/studies/late_start/sweep $FB/sweep --claim 'pearl-dirichlet=pearl'
 # paper_small TASK_DIR TASK: the task's paper-small folder (TASK_DIR/small) with RL2 at its own
-# budget (ProMP's settings, 50.1M env steps; TASK_DIR/rl2) as a dashed line at its final value,
+# budget (ProMP's settings, 50.1M env steps; TASK_DIR/rl2), and ProMP and E-MAML at theirs
+# (TASK_DIR/maml, the cheetah tasks), as dashed lines at their final values,
 # as the paper draws the on-policy baselines; the oracle is drawn as a curve, to show how fast the
 # controller alone learns at this scale. With --report-only, while a claimed agent has no run
 # with rows yet (the humanoid), the page shows the runs made, without claims or RL2.
 paper_small() {
   local dir=$1
   $only || "$OCEAN" sweep "$dir/rl2/spec.json" --jobs "${JOBS:-2}"
+  $only || [[ ! -f $dir/maml/spec.json ]] || "$OCEAN" sweep "$dir/maml/spec.json" --jobs "${JOBS:-2}"
   local a
   for a in small/sweep/runs/*_agent-ocean small/sweep/runs/*_agent-pearl \
     small/sweep/runs/*_agent-stochastic-pearl rl2/sweep/runs/*; do
@@ -125,10 +127,22 @@ paper_small() {
       return
     fi
   done
+  # ProMP and E-MAML at ProMP's budget (issue 24; TASK_DIR/maml, where the task has it), dashed
+  # too, with a claim for each that has a run with rows (an unfinished one: the claim is pending).
+  local maml=() lines=rl2 claims=() g
+  if [[ -f $dir/maml/spec.json ]]; then
+    maml=("$dir/maml/sweep")
+    for g in promp emaml; do
+      if compgen -G "$dir/maml/sweep/runs/*_agent-$g/metrics.csv" >/dev/null; then
+        lines+=,$g
+        claims+=(--claim "ocean>$g")
+      fi
+    done
+  fi
   CURVES=sac-oracle study "$dir/small/spec.json" "$dir/small" \
-    "$2, the paper protocol with small networks (paper-small; RL2 at its own budget, dashed): test return" \
-    "$dir/small/sweep" "$dir/rl2/sweep" --lines rl2 \
-    --claim 'ocean>pearl' --claim 'ocean>stochastic-pearl' --claim 'ocean>rl2'
+    "$2, the paper protocol with small networks (paper-small; on-policy agents at their own budgets, dashed): test return" \
+    "$dir/small/sweep" "$dir/rl2/sweep" "${maml[@]}" --lines "$lines" \
+    --claim 'ocean>pearl' --claim 'ocean>stochastic-pearl' --claim 'ocean>rl2' "${claims[@]}"
 }
 paper_small results/paper/main_figure/cheetah-multi-direc Cheetah-Multi-Direc
 paper_small results/paper/main_figure/cheetah-multi-vel "Cheetah-Multi-Vel(-1, 3)"
