@@ -1024,9 +1024,13 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       s << "<line class=\"reference\" x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << buf
         << "\" y2=\"" << buf << "\" stroke=\"" << color
         << "\" stroke-width=\"1.8\" stroke-dasharray=\"6,4\"/>\n";
+      bool unfinished = false;  // its value is the last evaluation so far, not a final one
+      for (const ReportRun* r : groups[g].runs)
+        unfinished |= iterations(r).first < iterations(r).second;
       legend.push_back({color, true,
-                        groups[g].name + " (" + seeds(groups[g].runs.size()) + ", final " +
-                            fmt(line_y[g]) + ")"});
+                        groups[g].name + " (" + seeds(groups[g].runs.size()) +
+                            (unfinished ? ", unfinished, last " : ", final ") + fmt(line_y[g]) +
+                            ")"});
       for (int k = 0; k <= 60; ++k) drawn.push_back({L + (W - L - R) * k / 60, py(line_y[g])});
       continue;
     }

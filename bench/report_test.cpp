@@ -245,6 +245,25 @@ TEST(Report, OneSeedIsOneSeed) {
   EXPECT_EQ(svg.find("1 seeds"), std::string::npos);
 }
 
+// A line whose run is short of its num_iterations says so in the legend: its value is the last
+// evaluation so far, not a final one.
+TEST(Report, AnUnfinishedLineSaysSo) {
+  const fs::path root = fs::temp_directory_path() / "ocean_report_test_unfinished_line";
+  fs::remove_all(root);
+  write_run(root / "runs" / "pearl-0", "pearl", 0, {10, 20, 35}, 3);
+  write_run(root / "runs" / "rl2-0", "rl2", 0, {10, 15, 30}, 3);
+  write_run(root / "runs" / "rl2-1", "rl2", 1, {10, 15}, 3);
+  const std::vector<std::string> paths = {(root / "runs").string()};
+  const std::vector<ReportRun> runs = load_runs(paths);
+  ReportOptions options;
+  options.resamples = 50;
+  options.lines = {"rl2"};
+  const std::string svg = report_svg(group_runs(runs, options), options);
+  EXPECT_NE(svg.find("rl2 (2 seeds, unfinished, last 22.50)"), std::string::npos) << svg;
+  EXPECT_EQ(svg.find("rl2 (2 seeds, final"), std::string::npos) << svg;
+  fs::remove_all(root);
+}
+
 // With standing still (zero-action, here one iteration) and the oracle among the groups, the
 // table says each group's gain over standing still and the fraction of the oracle's gain it
 // closes; standing still and the groups named by --lines are dashed lines, not curves.
