@@ -140,16 +140,25 @@ void maml_adapt(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfig& config,
 
 template <class T>
 MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfig& config,
-                             const MamlPhases<T>& phases) {
+                             const MamlPhases<T>& phases, size_t first, size_t count) {
   MamlObjective o;
   for (nn::Param<T>* p : net.params()) o.theta.push_back(tape.param(*p));
   const size_t K = phases.size() - 1, N = phases[0].size();
+  const size_t end = std::min(N, first + std::min(count, N));
+  if (first >= end)
+    throw std::logic_error("maml: no task from " + std::to_string(first) + " of " +
+                           std::to_string(N));
   const bool promp = config.algo == MamlAlgo::kProMP;
+  // Mean over tasks (and phases) of (1, 1) nodes; a share of it for a part of the tasks.
+  const auto average = [&](const std::vector<Var>& v, size_t per_task) {
+    if (first == 0 && end == N) return mean_of(tape, v);
+    return tape.affine(tape.sum(tape.concat(v)), T(1.0 / double(N * per_task)));
+  };
   std::vector<std::vector<Var>> theta(N, o.theta);  // each task's parameters after j inner steps
   std::vector<Var> kls, surr, explore, next;
   // ---- inner steps: theta_{j+1,i} = theta_{j,i} - alpha grad L_in(theta_{j,i}; phase j) ----
   for (size_t j = 0; j < K; ++j)
-    for (size_t i = 0; i < N; ++i) {
+    for (size_t i = first; i < end; ++i) {
       const MamlSamples<T>& s = phases[j][i];
       Var mean, log_std;
       maml_policy(tape, net, theta[i], tape.input(s.obs), mean, log_std);
@@ -164,7 +173,7 @@ MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfi
     }
   // ---- the outer surrogate on the post-update samples ----
   std::vector<Var> outer_kls;
-  for (size_t i = 0; i < N; ++i) {
+  for (size_t i = first; i < end; ++i) {
     const MamlSamples<T>& s = phases[K][i];
     Var mean, log_std;
     maml_policy(tape, net, theta[i], tape.input(s.obs), mean, log_std);
@@ -180,15 +189,73 @@ MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfi
           gaussian_kl(tape, tape.input(s.old_mean), tape.input(s.old_log_std), mean, log_std)));
     }
   }
-  o.surrogate = mean_of(tape, surr);
+  o.surrogate = average(surr, 1);
   if (promp) {
-    o.kl = mean_of(tape, kls);
+    o.kl = average(kls, K);
     o.loss = tape.add(o.surrogate, tape.affine(o.kl, T(config.kl_penalty)));
   } else {
-    o.kl = mean_of(tape, outer_kls);
-    o.loss = explore.empty() ? o.surrogate : tape.add(o.surrogate, mean_of(tape, explore));
+    o.kl = average(outer_kls, 1);
+    o.loss = explore.empty() ? o.surrogate : tape.add(o.surrogate, average(explore, 1));
   }
   return o;
+}
+
+template <class T>
+void MamlKlCurvature<T>::record(MamlNet<T>& net, const MamlConfig& config,
+                                const MamlPhases<T>& phases) {
+  const size_t K = phases.size() - 1, N = phases[0].size();
+  inner_lr_ = config.inner_lr;
+  first_order_ = config.first_order;
+  graphs_.resize(N);
+  for (size_t i = 0; i < N; ++i) {
+    graphs_[i].resize(K + 1);
+    std::vector<nn::Matrix<T>> theta;  // theta_j's values, from theta
+    for (nn::Param<T>* p : net.params()) theta.push_back(p->value);
+    for (size_t j = 0; j <= K; ++j) {
+      Graph& g = graphs_[i][j];
+      g.tape.clear();
+      g.leaf.clear();
+      for (const nn::Matrix<T>& m : theta) g.leaf.push_back(g.tape.input(m, true));
+      if (j < K) {  // the inner loss's gradient at theta_j, and theta_{j+1}
+        g.grad =
+            g.tape.gradients(maml_inner_loss(g.tape, net, config, g.leaf, phases[j][i]), g.leaf);
+        for (size_t k = 0; k < theta.size(); ++k)
+          theta[k] = theta[k] - T(config.inner_lr) * g.tape.value(g.grad[k]);
+      } else {  // the task's share of the mean KL, and its gradient in theta'
+        const MamlSamples<T>& s = phases[K][i];
+        Var mean, log_std;
+        maml_policy(g.tape, net, g.leaf, g.tape.input(s.obs), mean, log_std);
+        const Var kl = g.tape.mean(gaussian_kl(g.tape, g.tape.input(s.old_mean),
+                                               g.tape.input(s.old_log_std), mean, log_std));
+        g.grad = g.tape.gradients(g.tape.affine(kl, T(1.0 / double(N))), g.leaf);
+      }
+    }
+  }
+}
+
+template <class T>
+std::vector<nn::Matrix<T>> MamlKlCurvature<T>::times(Graph& g, const std::vector<nn::Matrix<T>>& u,
+                                                     bool is_kl) {
+  g.tape.backward(g.grad, u);  // d (grad . u) / d leaf: the Hessian times u
+  std::vector<nn::Matrix<T>> out(u.size());
+  for (size_t k = 0; k < u.size(); ++k)
+    out[k] = is_kl ? g.tape.grad(g.leaf[k]) : u[k] - T(inner_lr_) * g.tape.grad(g.leaf[k]);
+  return out;
+}
+
+template <class T>
+std::vector<nn::Matrix<T>> MamlKlCurvature<T>::product(const std::vector<nn::Matrix<T>>& v) {
+  std::vector<nn::Matrix<T>> total;
+  for (const nn::Matrix<T>& m : v) total.push_back(nn::Matrix<T>::Zero(m.rows(), m.cols()));
+  for (std::vector<Graph>& task : graphs_) {
+    const size_t K = task.size() - 1;
+    std::vector<nn::Matrix<T>> u = v;  // J v
+    for (size_t j = 0; j < K && !first_order_; ++j) u = times(task[j], u, false);
+    u = times(task[K], u, true);                                                 // G J v
+    for (size_t j = K; j-- > 0 && !first_order_;) u = times(task[j], u, false);  // J^T G J v
+    for (size_t k = 0; k < u.size(); ++k) total[k] += u[k];
+  }
+  return total;
 }
 
 #define OCEAN_MAML_INSTANTIATE(T)                                                                 \
@@ -200,7 +267,8 @@ MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfi
   template void maml_adapt<T>(nn::Tape<T>&, MamlNet<T>&, const MamlConfig&, std::span<const Var>, \
                               const MamlSamples<T>&, std::vector<Var>&);                          \
   template MamlObjective maml_objective<T>(nn::Tape<T>&, MamlNet<T>&, const MamlConfig&,          \
-                                           const MamlPhases<T>&);
+                                           const MamlPhases<T>&, size_t, size_t);                 \
+  template class MamlKlCurvature<T>;
 OCEAN_MAML_INSTANTIATE(float)
 OCEAN_MAML_INSTANTIATE(double)
 #undef OCEAN_MAML_INSTANTIATE
@@ -369,43 +437,64 @@ TrainStats MamlAgent::train_trials(const TrialBatch& batch, Rng&) {
   return stats;
 }
 
+std::vector<std::pair<size_t, size_t>> MamlAgent::task_parts() const {
+  const size_t N = phases_.front().size();
+  const size_t k = config_.task_chunk > 0 ? size_t(config_.task_chunk) : N;
+  std::vector<std::pair<size_t, size_t>> parts;
+  for (size_t first = 0; first < N; first += k) parts.push_back({first, std::min(k, N - first)});
+  return parts;
+}
+
+std::array<double, 3> MamlAgent::objective_values(
+    const std::vector<std::pair<size_t, size_t>>& parts) {
+  std::array<double, 3> v{0, 0, 0};
+  for (const auto& [first, count] : parts) {
+    tape_.clear();
+    const MamlObjective o = maml_objective(tape_, net_, config_, phases_, first, count);
+    v[0] += tape_.scalar(o.loss), v[1] += tape_.scalar(o.surrogate), v[2] += tape_.scalar(o.kl);
+  }
+  return v;
+}
+
+double MamlAgent::accumulate_gradient(const std::vector<std::pair<size_t, size_t>>& parts) {
+  double loss = 0;
+  for (const auto& [first, count] : parts) {
+    tape_.clear();
+    const MamlObjective o = maml_objective(tape_, net_, config_, phases_, first, count);
+    loss += tape_.scalar(o.loss);
+    tape_.backward(o.loss);
+  }
+  return loss;
+}
+
 TrainStats MamlAgent::promp_step() {
   TrainStats stats;
+  const std::vector<std::pair<size_t, size_t>> parts = task_parts();
   for (int step = 0; step < config_.outer_steps; ++step) {
-    tape_.clear();
-    const MamlObjective o = maml_objective(tape_, net_, config_, phases_);
-    const double loss = tape_.scalar(o.loss);
+    adam_.zero_grad();
+    const double loss = accumulate_gradient(parts);
     check_finite(loss, "ProMP outer loss (Adam step " + std::to_string(step) + ")");
     if (step == 0) stats["loss_before"] = loss;
-    adam_.zero_grad();
-    tape_.backward(o.loss);
     adam_.step();
   }
-  tape_.clear();  // ProMP's compute_stats: the objective after the steps
-  const MamlObjective o = maml_objective(tape_, net_, config_, phases_);
-  stats["loss_after"] = tape_.scalar(o.loss);
-  stats["surrogate_after"] = tape_.scalar(o.surrogate);
-  stats["kl_inner"] = tape_.scalar(o.kl);
+  const std::array<double, 3> after = objective_values(parts);  // ProMP's compute_stats
+  stats["loss_after"] = after[0];
+  stats["surrogate_after"] = after[1];
+  stats["kl_inner"] = after[2];
   return stats;
 }
 
 TrainStats MamlAgent::emaml_step() {
   TrainStats stats;
-  tape_.clear();
-  const MamlObjective o = maml_objective(tape_, net_, config_, phases_);
-  const double loss_before = tape_.scalar(o.loss);
-  check_finite(loss_before, "E-MAML outer loss");
+  const std::vector<std::pair<size_t, size_t>> parts = task_parts();
   for (nn::Param<float>* p : params_) p->zero_grad();
-  tape_.backward(o.loss);
+  const double loss_before = accumulate_gradient(parts);
+  check_finite(loss_before, "E-MAML outer loss");
   const std::vector<nn::Mat> g = grads(params_);
-  // H v of the post-update KL: its gradient recorded (through the inner step) and back-propagated
-  // with v as the seed: exact, where ProMP's code takes finite differences of the gradient.
-  const std::vector<Var> kl_grad = tape_.gradients(o.kl, o.theta);
-  auto hvp = [&](const std::vector<nn::Mat>& v) {
-    for (nn::Param<float>* p : params_) p->zero_grad();
-    tape_.backward(kl_grad, v);
-    return grads(params_);
-  };
+  // H v of the post-update KL at theta_old (exact there; ProMP's code takes finite differences of
+  // its gradient).
+  curvature_.record(net_, config_, phases_);
+  auto hvp = [&](const std::vector<nn::Mat>& v) { return curvature_.product(v); };
   // Conjugate gradient for H x = g (ProMP's conjugate_gradients, residual_tol 1e-10).
   std::vector<nn::Mat> x, r = g, d = g;
   for (const nn::Mat& m : g) x.push_back(nn::Mat::Zero(m.rows(), m.cols()));
@@ -434,9 +523,8 @@ TrainStats MamlAgent::emaml_step() {
   for (int n = 0; n < config_.max_backtracks; ++n) {
     const double size = step * std::pow(config_.backtrack_ratio, n);
     for (size_t k = 0; k < params_.size(); ++k) params_[k]->value = before[k] - float(size) * x[k];
-    tape_.clear();
-    const MamlObjective trial = maml_objective(tape_, net_, config_, phases_);
-    const double loss = tape_.scalar(trial.loss), kl = tape_.scalar(trial.kl);
+    const std::array<double, 3> trial = objective_values(parts);
+    const double loss = trial[0], kl = trial[2];
     if (loss < loss_before && kl <= config_.trust_region) {
       stats["loss_after"] = loss;
       stats["kl_outer"] = kl;

@@ -24,9 +24,12 @@
 //   - mean(R~) mean(log pi_theta(a_pre | s_pre)), R~ the post-update rewards standardised over the
 //   meta-batch (E-MAML's exploration term); one TRPO step, KL(pi_theta'_old || pi_theta') <= delta
 //   on the post-update samples, by conjugate gradient on exact Hessian-vector products of that KL
-//   (ProMP's code takes finite differences of its gradient) and a backtracking line search.
+//   at theta_old (MamlKlCurvature; ProMP's code takes finite differences of its gradient) and a
+//   backtracking line search.
 
+#include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "agents/nn/layers.h"
@@ -62,6 +65,11 @@ struct MamlConfig {
   double backtrack_ratio = 0.8;  // line-search step shrink
   int max_backtracks = 15;       // line-search steps
   bool exploration = true;       // E-MAML's exploration term (false: MAML-TRPO)
+  // Memory: tasks per tape for the outer objective (0: all). One tape holds every task's
+  // second-order graph at once (about 5 GB for ProMP at 40 tasks of 10,000 steps); with k > 0
+  // the objective, its gradient and the line search take k tasks at a time and add their shares:
+  // the same numbers up to float rounding, in about 1/k of that memory.
+  int task_chunk = 0;
 };
 
 /// The policy: an MLP mean (Glorot-uniform weights, zero biases: ProMP's TF dense layers) and a
@@ -121,10 +129,41 @@ struct MamlObjective {
 /// ProMP: mean_i PPO-clip(pi_theta'_i / pi_old; A) + eta mean_j mean_i KL(pi_old || pi_theta_j,i)
 /// on phase j < K; E-MAML: mean_i [-mean(pi_theta'_i / pi_old A) - adj_i mean(log
 /// pi_theta(a_pre))], kl = mean_i KL(pi_old || pi_theta'_i) on the last phase. theta'_i: K inner
-/// steps.
+/// steps. With `count` tasks from `first` (of the N in a phase): their share of the objective
+/// (loss, kl and surrogate summed over those tasks, divided by N), so that the shares of a
+/// partition of the tasks add up to the whole objective.
 template <class T>
 MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfig& config,
-                             const MamlPhases<T>& phases);
+                             const MamlPhases<T>& phases, size_t first = 0,
+                             size_t count = size_t(-1));
+
+/// E-MAML's trust-region curvature: H v for the mean post-update KL(pi_theta'_old || pi_theta'
+/// (theta)) at theta_old, the theta whose adapted parameters sampled the last phase. There the KL
+/// and its gradient in theta' vanish, and H = J^T G J exactly (the dropped term carries dKL /
+/// dtheta'): J = dtheta'/dtheta = (I - alpha H_{K-1}) ... (I - alpha H_0), H_j the Hessian of phase
+/// j's inner loss at theta_j (J = I first-order), G the KL's Hessian in theta' (the post-update
+/// policy's Fisher information). Each product is then a first-order backward over second-order
+/// graphs recorded once per iteration (a tape per task and phase), where differentiating the
+/// KL's gradient through the inner step records a third-order graph for each product.
+template <class T>
+class MamlKlCurvature {
+ public:
+  /// Records every task's graphs at the network's parameter values.
+  void record(MamlNet<T>& net, const MamlConfig& config, const MamlPhases<T>& phases);
+  /// H v, v in params() order.
+  std::vector<nn::Matrix<T>> product(const std::vector<nn::Matrix<T>>& v);
+
+ private:
+  struct Graph {
+    nn::Tape<T> tape;
+    std::vector<nn::Var> leaf, grad;  // theta_j as inputs; the gradient of the phase's loss
+  };
+  // (I - alpha H_j) u, or G u on the last phase's graph (is_kl).
+  std::vector<nn::Matrix<T>> times(Graph& g, const std::vector<nn::Matrix<T>>& u, bool is_kl);
+  std::vector<std::vector<Graph>> graphs_;  // [task][phase]
+  double inner_lr_ = 0;
+  bool first_order_ = false;
+};
 
 class MamlAgent : public OnPolicyAgent {
  public:
@@ -176,6 +215,12 @@ class MamlAgent : public OnPolicyAgent {
                                               const std::vector<MamlSamples<float>>& samples);
   TrainStats promp_step();
   TrainStats emaml_step();
+  // The outer update's tasks in parts of task_chunk (one part of all with 0): {first, count}.
+  std::vector<std::pair<size_t, size_t>> task_parts() const;
+  // The objective over all parts with the parameters' values: {loss, surrogate, kl}.
+  std::array<double, 3> objective_values(const std::vector<std::pair<size_t, size_t>>& parts);
+  // Adds d loss / d theta of each part into the parameters' grad; returns the summed loss.
+  double accumulate_gradient(const std::vector<std::pair<size_t, size_t>>& parts);
   // Actions (policy units) for the rows of obs with the given parameter values: samples, or the
   // means when `deterministic`.
   void sample(const nn::Mat& obs, const std::vector<nn::Mat>& params, bool deterministic, Rng& rng,
@@ -186,6 +231,7 @@ class MamlAgent : public OnPolicyAgent {
   nn::ParamList<float> params_;
   nn::Adam<float> adam_;
   nn::Tape<float> tape_;
+  MamlKlCurvature<float> curvature_;  // E-MAML
 
   // Training: the trials now running, theta's values for phase 0, each task's adapted parameter
   // values for the later phases (empty in phase 0), and the phases processed this iteration.

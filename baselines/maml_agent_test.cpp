@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "agents/nn/gradcheck.h"
 #include "baselines/rl2_agent.h"
@@ -66,6 +67,33 @@ MamlPhases<double> phases(MamlNet<double>& net, int K, int tasks, Rng& rng) {
   for (auto& phase : p)
     for (int i = 0; i < tasks; ++i) phase.push_back(samples(net, 6 + i, 0.4, rng));
   return p;
+}
+
+// A random direction in parameter space (entries uniform in [-1, 1]).
+std::vector<M> direction(const nn::ParamList<double>& ps, Rng& rng) {
+  std::vector<M> v;
+  for (nn::Param<double>* p : ps)
+    v.push_back(uniform(int(p->value.rows()), int(p->value.cols()), -1, 1, rng));
+  return v;
+}
+
+std::vector<M> grads_of(const nn::ParamList<double>& ps) {
+  std::vector<M> g;
+  for (nn::Param<double>* p : ps) g.push_back(p->grad);
+  return g;
+}
+
+// The exact gradient of the objective's KL at theta + step v.
+std::vector<M> kl_gradient_at(MamlNet<double>& net, const MamlConfig& config,
+                              const MamlPhases<double>& data, const std::vector<M>& v,
+                              double step) {
+  const nn::ParamList<double> ps = net.params();
+  for (size_t k = 0; k < ps.size(); ++k) ps[k]->value += step * v[k];
+  for (nn::Param<double>* p : ps) p->zero_grad();
+  nn::Tape<double> t;
+  t.backward(maml_objective(t, net, config, data).kl);
+  for (size_t k = 0; k < ps.size(); ++k) ps[k]->value -= step * v[k];
+  return grads_of(ps);
 }
 
 struct Case {
@@ -147,30 +175,16 @@ TEST(EMaml, KlHessianVectorProductMatchesCentralDifferences) {
   MamlNet<double> net(config, rng);
   const MamlPhases<double> data = phases(net, 1, 3, rng);
   const nn::ParamList<double> ps = net.params();
-  std::vector<M> v;
-  for (nn::Param<double>* p : ps)
-    v.push_back(uniform(int(p->value.rows()), int(p->value.cols()), -1, 1, rng));
-  auto grads = [&] {
-    std::vector<M> g;
-    for (nn::Param<double>* p : ps) g.push_back(p->grad);
-    return g;
-  };
+  const std::vector<M> v = direction(ps, rng);
   nn::Tape<double> t;
   const MamlObjective o = maml_objective(t, net, config, data);
   const std::vector<Var> kl_grad = t.gradients(o.kl, o.theta);
   for (nn::Param<double>* p : ps) p->zero_grad();
   t.backward(kl_grad, v);
-  const std::vector<M> hv = grads();
-  auto gradient_at = [&](double step) {
-    for (size_t k = 0; k < ps.size(); ++k) ps[k]->value += step * v[k];
-    for (nn::Param<double>* p : ps) p->zero_grad();
-    nn::Tape<double> t2;
-    t2.backward(maml_objective(t2, net, config, data).kl);
-    for (size_t k = 0; k < ps.size(); ++k) ps[k]->value -= step * v[k];
-    return grads();
-  };
+  const std::vector<M> hv = grads_of(ps);
   const double eps = 1e-5;
-  const std::vector<M> up = gradient_at(eps), down = gradient_at(-eps);
+  const std::vector<M> up = kl_gradient_at(net, config, data, v, eps),
+                       down = kl_gradient_at(net, config, data, v, -eps);
   double worst = 0, norm = 0;
   for (size_t k = 0; k < ps.size(); ++k) {
     const M fd = (up[k] - down[k]) / (2 * eps);
@@ -183,6 +197,126 @@ TEST(EMaml, KlHessianVectorProductMatchesCentralDifferences) {
               worst);
   EXPECT_LT(worst, 1e-7);
   EXPECT_GT(norm, 1e-3);
+}
+
+// The agent's product J^T G J v at theta_old (the last phase's "old" outputs those of theta's own
+// adapted parameters, so the KL and its gradient in theta' are zero there): against central
+// differences of the exact KL gradient and against the third-order product (the recorded KL
+// gradient differentiated through the inner step); one and two inner steps. Away from theta_old
+// it leaves out a term, and differs.
+TEST(EMaml, KlCurvatureAtThetaOldMatchesCentralDifferences) {
+  for (int K : {1, 2}) {
+    Rng rng(19);
+    const MamlConfig config = small(MamlAlgo::kEMaml);
+    MamlNet<double> net(config, rng);
+    MamlPhases<double> data = phases(net, K, 3, rng);
+    const nn::ParamList<double> ps = net.params();
+    auto set_old_to_adapted = [&] {  // the last phase sampled by theta's adapted parameters
+      for (size_t i = 0; i < data[0].size(); ++i) {
+        nn::Tape<double> t;
+        std::vector<Var> theta, next;
+        for (nn::Param<double>* p : ps) theta.push_back(t.input(p->value, true));
+        for (int j = 0; j < K; ++j) {
+          maml_adapt(t, net, config, theta, data[size_t(j)][i], next);
+          theta = next;
+        }
+        MamlSamples<double>& s = data[size_t(K)][i];
+        Var mean, log_std;
+        maml_policy(t, net, theta, t.input(s.obs), mean, log_std);
+        s.old_logp = t.value(rl2_log_prob(t, mean, t.input(s.act), log_std));
+        s.old_mean = t.value(mean);
+        s.old_log_std = t.value(log_std);
+      }
+    };
+    set_old_to_adapted();
+    const std::vector<M> v = direction(ps, rng);
+    auto third_order = [&] {
+      nn::Tape<double> t;
+      const MamlObjective o = maml_objective(t, net, config, data);
+      for (nn::Param<double>* p : ps) p->zero_grad();
+      t.backward(t.gradients(o.kl, o.theta), v);
+      return grads_of(ps);
+    };
+    auto worst = [&](const std::vector<M>& a, const std::vector<M>& b) {
+      double w = 0;
+      for (size_t k = 0; k < a.size(); ++k)
+        for (Eigen::Index i = 0; i < a[k].size(); ++i)
+          w = std::max(w, std::abs(a[k].data()[i] - b[k].data()[i]) /
+                              std::max(1.0, std::abs(b[k].data()[i])));
+      return w;
+    };
+    MamlKlCurvature<double> curvature;
+    curvature.record(net, config, data);
+    const std::vector<M> hv = curvature.product(v);
+    const double eps = 1e-5;
+    const std::vector<M> up = kl_gradient_at(net, config, data, v, eps),
+                         down = kl_gradient_at(net, config, data, v, -eps);
+    std::vector<M> fd;
+    for (size_t k = 0; k < ps.size(); ++k) fd.push_back((up[k] - down[k]) / (2 * eps));
+    const double err_fd = worst(hv, fd), err_exact = worst(hv, third_order());
+    std::printf(
+        "E-MAML J^T G J v at theta_old (%d inner step%s): vs central differences %.2e, vs "
+        "the third-order product %.2e\n",
+        K, K == 1 ? "" : "s", err_fd, err_exact);
+    EXPECT_LT(err_fd, 1e-7);
+    EXPECT_LT(err_exact, 1e-10);
+    double norm = 0;
+    for (const M& m : hv) norm = std::max(norm, m.cwiseAbs().maxCoeff());
+    EXPECT_GT(norm, 1e-3);
+    // Away from theta_old (the old outputs of other parameters) the dropped term shows.
+    data = phases(net, K, 3, rng);
+    curvature.record(net, config, data);
+    EXPECT_GT(worst(curvature.product(v), third_order()), 1e-4);
+  }
+}
+
+// A partition of the tasks: the shares add up to the whole objective, its gradient and (E-MAML)
+// the Hessian-vector product of its KL; what the agent's task_chunk relies on.
+TEST(MamlObjective, SharesOfAPartitionOfTheTasksAddUpToTheWhole) {
+  for (const Case& c : {Case{MamlAlgo::kProMP, 1, "ProMP"}, Case{MamlAlgo::kEMaml, 1, "EMaml"},
+                        Case{MamlAlgo::kProMP, 2, "ProMP"}}) {
+    Rng rng(17);
+    const MamlConfig config = small(c.algo);
+    MamlNet<double> net(config, rng);
+    const MamlPhases<double> data = phases(net, c.inner_steps, 3, rng);
+    const nn::ParamList<double> ps = net.params();
+    const std::vector<M> v = direction(ps, rng);
+    // {loss, kl, surrogate}, then the gradient of the loss, then H v of the kl, over the parts.
+    auto over = [&](const std::vector<std::pair<size_t, size_t>>& parts) {
+      std::vector<double> values(3, 0.0);
+      std::vector<M> grad, hv;
+      for (nn::Param<double>* p : ps) p->zero_grad();
+      for (const auto& [first, count] : parts) {
+        nn::Tape<double> t;
+        const MamlObjective o = maml_objective(t, net, config, data, first, count);
+        values[0] += t.scalar(o.loss), values[1] += t.scalar(o.kl);
+        values[2] += t.scalar(o.surrogate);
+        t.backward(o.loss);
+      }
+      for (nn::Param<double>* p : ps) grad.push_back(p->grad), p->zero_grad();
+      for (const auto& [first, count] : parts) {
+        nn::Tape<double> t;
+        const MamlObjective o = maml_objective(t, net, config, data, first, count);
+        t.backward(t.gradients(o.kl, o.theta), v);
+      }
+      for (nn::Param<double>* p : ps) hv.push_back(p->grad);
+      return std::tuple{values, grad, hv};
+    };
+    const auto [whole, whole_grad, whole_hv] = over({{0, 3}});
+    for (const auto& parts : {std::vector<std::pair<size_t, size_t>>{{0, 1}, {1, 1}, {2, 1}},
+                              std::vector<std::pair<size_t, size_t>>{{0, 2}, {2, 5}}}) {
+      const auto [sum, grad, hv] = over(parts);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(sum[size_t(k)], whole[size_t(k)], 1e-12) << c.name;
+      for (size_t k = 0; k < ps.size(); ++k) {
+        EXPECT_LT((grad[k] - whole_grad[k]).cwiseAbs().maxCoeff(), 1e-12) << c.name;
+        EXPECT_LT((hv[k] - whole_hv[k]).cwiseAbs().maxCoeff(), 1e-12) << c.name;
+      }
+    }
+    EXPECT_GT(std::abs(whole[1]), 1e-6);  // the kl and its products are not trivially zero
+    EXPECT_GT(whole_hv[0].cwiseAbs().maxCoeff(), 1e-6);
+    nn::Tape<double> t;
+    EXPECT_THROW(maml_objective(t, net, config, data, 3, 1), std::logic_error);
+  }
 }
 
 // ---- the agent ----
@@ -271,6 +405,45 @@ TEST(MamlAgent, AnIterationLowersTheOuterLossWithinTheTrustRegion) {
     } else {
       EXPECT_GT(s.at("kl_inner"), 0.0);  // theta moved from the pre-update sampling policy
     }
+  }
+}
+
+// task_chunk changes the memory the update takes, not the update: one iteration of each algorithm
+// with the tasks on one tape, one at a time, and two then one, lands on the same parameters (up to
+// float rounding) with the same statistics. E-MAML with 5 conjugate-gradient iterations: on this
+// small problem 10 amplify float rounding to 1e-2 in the step, between any two of the layouts
+// (the double-precision shares above agree to 1e-12).
+TEST(MamlAgent, TasksPerTapeDoNotChangeTheUpdate) {
+  for (MamlAlgo algo : {MamlAlgo::kProMP, MamlAlgo::kEMaml}) {
+    std::vector<std::vector<nn::Mat>> after;
+    std::vector<TrainStats> stats;
+    for (int chunk : {0, 1, 2}) {
+      Rng rng(18);
+      MamlConfig c = agent_config(algo);
+      c.task_chunk = chunk;
+      c.cg_iters = 5;
+      MamlAgent agent(c, rng);
+      const FakeTasks fake{3, 4, 10};
+      agent.adapt_trials(fake.run(agent, rng));
+      stats.push_back(agent.train_trials(fake.run(agent, rng), rng));
+      after.emplace_back();
+      for (nn::Param<float>* p : agent.net().params()) after.back().push_back(p->value);
+    }
+    for (size_t run = 1; run < after.size(); ++run) {
+      double gap = 0;
+      for (size_t k = 0; k < after[0].size(); ++k)
+        gap = std::max(gap, double((after[run][k] - after[0][k]).cwiseAbs().maxCoeff()));
+      EXPECT_LT(gap, 1e-5) << "chunk run " << run;
+      for (const auto& [key, value] : stats[0])
+        EXPECT_NEAR(stats[run].at(key), value, 1e-4 * std::max(1.0, std::abs(value))) << key;
+    }
+    double moved = 0;  // the step itself is not zero
+    Rng rng(18);
+    MamlAgent fresh(agent_config(algo), rng);
+    for (size_t k = 0; k < after[0].size(); ++k)
+      moved = std::max(
+          moved, double((after[0][k] - fresh.net().params()[k]->value).cwiseAbs().maxCoeff()));
+    EXPECT_GT(moved, 1e-4);
   }
 }
 

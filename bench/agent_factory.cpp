@@ -84,6 +84,7 @@ std::unique_ptr<MetaAgent> make_maml(const Config& c, int obs_dim, int act_dim, 
   a.inner_steps = c.maml_inner_steps;
   a.inner_lr = c.maml_inner_lr;
   a.first_order = c.maml_first_order;
+  a.task_chunk = c.maml_task_chunk;
   a.gamma = c.gamma;
   a.gae_lambda = c.gae_lambda;
   a.lr = c.lr;

@@ -95,6 +95,9 @@ std::vector<Field> fields(Config& c) {
        "ProMP/E-MAML: initial action std, in the policy's units"},
       {"maml_action_scale", &c.maml_action_scale,
        "ProMP/E-MAML: the policy acts in [-s, s] and the env gets a / s (ProMP's normalize, 10)"},
+      {"maml_task_chunk", &c.maml_task_chunk,
+       "ProMP/E-MAML: tasks per tape in the outer update, 0 all (memory: k tasks' graphs at a "
+       "time; the same update up to float rounding, E-MAML's Hessian products recorded anew)"},
       {"promp_steps", &c.promp_steps, "ProMP: outer Adam steps per iteration (num_promp_steps)"},
       {"promp_clip", &c.promp_clip, "ProMP: PPO clip range of the outer objective"},
       {"promp_kl_penalty", &c.promp_kl_penalty,
@@ -272,6 +275,7 @@ void validate(const Config& c) {
   require(c.maml_depth >= 1, "maml_depth", "must be at least 1");
   require(c.maml_init_std > 0, "maml_init_std", "must be positive");
   require(c.maml_action_scale > 0, "maml_action_scale", "must be positive");
+  require(c.maml_task_chunk >= 0, "maml_task_chunk", "must be non-negative (0: all tasks)");
   require(c.promp_steps > 0, "promp_steps", "must be positive");
   require(c.promp_clip > 0, "promp_clip", "must be positive");
   require(c.promp_kl_penalty >= 0, "promp_kl_penalty", "must be non-negative");

@@ -78,6 +78,7 @@ struct Config {
   int maml_depth = 2;                // ProMP/E-MAML: hidden layers (tanh)
   double maml_init_std = 1.0;        // ProMP/E-MAML: initial action std, in the policy's units
   double maml_action_scale = 10.0;   // ProMP/E-MAML: the policy acts in [-s, s], the env gets a / s
+  int maml_task_chunk = 0;           // ProMP/E-MAML: tasks per tape in the outer update (0: all)
   int promp_steps = 5;               // ProMP: outer Adam steps per iteration
   double promp_clip = 0.3;           // ProMP: PPO clip range of the outer objective
   double promp_kl_penalty = 5e-4;    // ProMP: weight of KL(pi_old || pi) on pre-update samples

@@ -216,11 +216,14 @@ TEST(Config, MamlPresetsAndKeys) {
   EXPECT_EQ(emaml.maml_rollouts, 20);  // from _promp.json, through _emaml.json
   EXPECT_EQ(emaml.emaml_trust_region, 0.01);
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"maml_rollouts", "0"},         {"maml_inner_steps", "0"},     {"maml_inner_lr", "-0.1"},
-      {"maml_hidden", "0"},           {"maml_depth", "0"},           {"maml_init_std", "0"},
-      {"maml_action_scale", "0"},     {"promp_steps", "0"},          {"promp_clip", "0"},
-      {"promp_kl_penalty", "-1"},     {"emaml_trust_region", "0"},   {"emaml_cg_iters", "0"},
-      {"emaml_backtrack_ratio", "1"}, {"emaml_max_backtracks", "0"}, {"agent", "maml"}};
+      {"maml_rollouts", "0"},        {"maml_inner_steps", "0"},
+      {"maml_inner_lr", "-0.1"},     {"maml_hidden", "0"},
+      {"maml_depth", "0"},           {"maml_init_std", "0"},
+      {"maml_action_scale", "0"},    {"maml_task_chunk", "-1"},
+      {"promp_steps", "0"},          {"promp_clip", "0"},
+      {"promp_kl_penalty", "-1"},    {"emaml_trust_region", "0"},
+      {"emaml_cg_iters", "0"},       {"emaml_backtrack_ratio", "1"},
+      {"emaml_max_backtracks", "0"}, {"agent", "maml"}};
   for (const auto& [key, value] : bad) {
     Config c = small;
     apply_override(c, key + "=" + value);

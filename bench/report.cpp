@@ -288,6 +288,10 @@ std::pair<int, int> iterations(const ReportRun* r) {  // {done, target}
   return {done, target};
 }
 
+bool unfinished(const ReportRun* r) {
+  return iterations(r).first < iterations(r).second;
+}
+
 // "DIR: K of N iterations" for each run of `g` short of its num_iterations.
 void add_unfinished(const ReportGroup& g, std::vector<std::string>& out) {
   for (const ReportRun* r : g.runs) {
@@ -414,7 +418,7 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
     int n = 0;
     for (const ReportGroup& g : groups)
       if (g.name == a || g.name == b)
-        for (const ReportRun* r : g.runs) n += iterations(r).first < iterations(r).second;
+        for (const ReportRun* r : g.runs) n += unfinished(r);
     return n;
   };
   for (const std::string& text : options.claims) {
@@ -1024,13 +1028,13 @@ std::string report_svg(const std::vector<ReportGroup>& groups, const ReportOptio
       s << "<line class=\"reference\" x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << buf
         << "\" y2=\"" << buf << "\" stroke=\"" << color
         << "\" stroke-width=\"1.8\" stroke-dasharray=\"6,4\"/>\n";
-      bool unfinished = false;  // its value is the last evaluation so far, not a final one
-      for (const ReportRun* r : groups[g].runs)
-        unfinished |= iterations(r).first < iterations(r).second;
+      // An unfinished run's value is its last evaluation so far, not a final one.
+      const bool short_of_target =
+          std::any_of(groups[g].runs.begin(), groups[g].runs.end(), unfinished);
       legend.push_back({color, true,
                         groups[g].name + " (" + seeds(groups[g].runs.size()) +
-                            (unfinished ? ", unfinished, last " : ", final ") + fmt(line_y[g]) +
-                            ")"});
+                            (short_of_target ? ", unfinished, last " : ", final ") +
+                            fmt(line_y[g]) + ")"});
       for (int k = 0; k <= 60; ++k) drawn.push_back({L + (W - L - R) * k / 60, py(line_y[g])});
       continue;
     }
