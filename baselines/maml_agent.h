@@ -68,7 +68,8 @@ struct MamlConfig {
   // Memory: tasks per tape for the outer objective (0: all). One tape holds every task's
   // second-order graph at once (about 5 GB for ProMP at 40 tasks of 10,000 steps); with k > 0
   // the objective, its gradient and the line search take k tasks at a time and add their shares:
-  // the same numbers up to float rounding, in about 1/k of that memory.
+  // the same numbers up to float rounding, that tape in about k/meta_batch of the memory.
+  // E-MAML's MamlKlCurvature keeps a tape per task and phase whatever k (7.75 GB on the cheetah).
   int task_chunk = 0;
 };
 
@@ -130,7 +131,8 @@ struct MamlObjective {
 /// on phase j < K; E-MAML: mean_i [-mean(pi_theta'_i / pi_old A) - adj_i mean(log
 /// pi_theta(a_pre))], kl = mean_i KL(pi_old || pi_theta'_i) on the last phase. theta'_i: K inner
 /// steps. With `count` tasks from `first` (of the N in a phase): their share of the objective
-/// (loss, kl and surrogate summed over those tasks, divided by N), so that the shares of a
+/// (loss, kl and surrogate summed over those tasks, divided by N; ProMP's kl, a mean over K
+/// phases too, by N K), so that the shares of a
 /// partition of the tasks add up to the whole objective.
 template <class T>
 MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfig& config,
@@ -144,7 +146,7 @@ MamlObjective maml_objective(nn::Tape<T>& tape, MamlNet<T>& net, const MamlConfi
 /// j's inner loss at theta_j (J = I first-order), G the KL's Hessian in theta' (the post-update
 /// policy's Fisher information). Each product is then a first-order backward over second-order
 /// graphs recorded once per iteration (a tape per task and phase), where differentiating the
-/// KL's gradient through the inner step records a third-order graph for each product.
+/// KL's gradient through the inner step records a third-order graph of every task.
 template <class T>
 class MamlKlCurvature {
  public:

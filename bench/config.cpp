@@ -96,8 +96,9 @@ std::vector<Field> fields(Config& c) {
       {"maml_action_scale", &c.maml_action_scale,
        "ProMP/E-MAML: the policy acts in [-s, s] and the env gets a / s (ProMP's normalize, 10)"},
       {"maml_task_chunk", &c.maml_task_chunk,
-       "ProMP/E-MAML: tasks per tape in the outer update, 0 all (memory: k tasks' graphs at a "
-       "time; the same update up to float rounding, E-MAML's Hessian products recorded anew)"},
+       "ProMP/E-MAML: tasks per tape for the outer objective, its gradient and the line search, "
+       "0 all (the same numbers up to float rounding, that tape in about k/meta_batch of the "
+       "memory; E-MAML's curvature graphs, a tape per task, are held whatever k)"},
       {"promp_steps", &c.promp_steps, "ProMP: outer Adam steps per iteration (num_promp_steps)"},
       {"promp_clip", &c.promp_clip, "ProMP: PPO clip range of the outer objective"},
       {"promp_kl_penalty", &c.promp_kl_penalty,
