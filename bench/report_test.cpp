@@ -15,6 +15,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// An empty folder `name` under the system's temporary directory (removed first if there).
+fs::path fresh_folder(const std::string& name) {
+  const fs::path root = fs::temp_directory_path() / name;
+  fs::remove_all(root);
+  return root;
+}
+
 // A run folder: config.json (agent, seed, num_iterations) and metrics.csv with `returns`.
 void write_run(const fs::path& dir, const std::string& agent, int seed,
                const std::vector<double>& returns, int num_iterations,
@@ -32,8 +39,7 @@ void write_run(const fs::path& dir, const std::string& agent, int seed,
 }
 
 fs::path runs_folder() {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test");
   // Two agents, three seeds each; twelve evaluations; pearl's last value is 10 + seed,
   // ocean's 20 + seed; the last 10 of ocean's average 15 + seed.
   for (int seed = 0; seed < 3; ++seed) {
@@ -167,8 +173,7 @@ TEST(Report, ALongTitleGetsASmallerFontToFitTheFigure) {
 // Overlapping groups: P(A > B) holds 0.5 in its interval, the verdict is inconclusive and the
 // report says how many seeds the observed difference would need; one clearly below reads B > A.
 TEST(Report, ProbabilityOfImprovementVerdicts) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_poi_test";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_poi_test");
   const std::vector<double> a = {1, 4, 2, 5, 3}, b = {2, 3, 1, 6, 2.5};
   for (int seed = 0; seed < 5; ++seed) {
     write_run(root / "runs" / ("a-s" + std::to_string(seed)), "a", seed, {a[size_t(seed)]}, 1);
@@ -210,8 +215,7 @@ TEST(Report, UnfinishedRunsAreNamed) {
 // A claim on agents still training gets no verdict: its numbers are shown, its verdict is pending;
 // nor does a claim with one seed of either agent (one pair of runs gives P(A > B) 0 or 1).
 TEST(Report, AClaimOnUnfinishedRunsIsPending) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_pending";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_pending");
   write_run(root / "runs" / "pearl-s0", "pearl", 0, {1, 2, 3}, 3);
   write_run(root / "runs" / "ocean-s0", "ocean", 0, {5, 6, 7}, 3);
   write_run(root / "runs" / "ocean-s1", "ocean", 1, {5, 6}, 3);
@@ -231,8 +235,7 @@ TEST(Report, AClaimOnUnfinishedRunsIsPending) {
 }
 
 TEST(Report, OneSeedIsOneSeed) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_one";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_one");
   write_run(root / "runs" / "pearl-s0", "pearl", 0, {1, 2, 3}, 3);
   const std::vector<std::string> paths = {(root / "runs").string()};
   const std::vector<ReportRun> runs = load_runs(paths);
@@ -248,8 +251,7 @@ TEST(Report, OneSeedIsOneSeed) {
 // A line whose run is short of its num_iterations says so in the legend: its value is the last
 // evaluation so far, not a final one.
 TEST(Report, AnUnfinishedLineSaysSo) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_unfinished_line";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_unfinished_line");
   write_run(root / "runs" / "pearl-0", "pearl", 0, {10, 20, 35}, 3);
   write_run(root / "runs" / "rl2-0", "rl2", 0, {10, 15, 30}, 3);
   write_run(root / "runs" / "rl2-1", "rl2", 1, {10, 15}, 3);
@@ -268,8 +270,7 @@ TEST(Report, AnUnfinishedLineSaysSo) {
 // table says each group's gain over standing still and the fraction of the oracle's gain it
 // closes; standing still and the groups named by --lines are dashed lines, not curves.
 TEST(Report, ReferencesAreLinesAndColumns) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_refs";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_refs");
   for (int seed = 0; seed < 2; ++seed) {
     write_run(root / "runs" / ("still-" + std::to_string(seed)), "zero-action", seed, {10}, 1);
     write_run(root / "runs" / ("oracle-" + std::to_string(seed)), "sac-oracle", seed, {10, 50, 110},
@@ -370,8 +371,7 @@ TEST(Report, ReferencesAreLinesAndColumns) {
 // is still set against it, by the difference of the means (no seed set in common to pair by),
 // and the table says so; a group that ran standing still's seeds is paired.
 TEST(Report, EveryGroupIsSetAgainstStandingStillWhateverItsSeeds) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_still_seeds";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_still_seeds");
   write_run(root / "runs" / "still-0", "zero-action", 0, {10}, 1);
   write_run(root / "runs" / "oracle-0", "sac-oracle", 0, {10, 100}, 2);
   for (int seed = 0; seed < 3; ++seed)  // finals 20, 21, 22: 11 over standing still on average
@@ -411,8 +411,7 @@ TEST(Report, EveryGroupIsSetAgainstStandingStillWhateverItsSeeds) {
 // 100 over it on every seed, where the means would say 90. One shared seed of several pairs
 // nothing.
 TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_shared_seeds";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_shared_seeds");
   for (int seed = 0; seed < 5; ++seed) {
     const double still = -10.0 * seed;  // the seed's task set sets standing still's return
     write_run(root / "runs" / ("still-" + std::to_string(seed)), "zero-action", seed, {still}, 1);
@@ -519,8 +518,7 @@ TEST(Report, AMissingMetricOrPathIsAnErrorNamingIt) {
 // Across tasks: each task's finals normalised between its standing still (0) and its oracle
 // (1), the IQM pooled over tasks, P(A > B) averaged over them; known answers on made-up runs.
 TEST(Report, AcrossTasksNormalisesByStillAndOracleAndPoolsTheIqm) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_across";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_across");
   // Task a: still 0, oracle 100; task b: still -10, oracle 10. OCEAN's normalised scores are
   // 0.5, 0.6, 0.7 on both, PEARL's 0.1, 0.2, 0.3 on a and 0, 0.1, 0.2 on b.
   for (const auto& [task, still, oracle] : {std::tuple{"a", 0.0, 100.0}, {"b", -10.0, 10.0}}) {
@@ -601,8 +599,7 @@ TEST(Report, AcrossTasksNormalisesByStillAndOracleAndPoolsTheIqm) {
 // A run whose last test_return is nan or inf diverged: it is reported with that value and
 // flagged, never with an earlier finite row (which `ocean report` used to take).
 TEST(Report, ADivergedRunIsReportedAsDivergedWithItsLastValue) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_diverged";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_diverged");
   write_run(root / "runs" / "a-s0", "pearl", 0, {1, 2, 3}, 3);
   write_run(root / "runs" / "a-s1", "pearl", 1, {1, 2, std::nan("")}, 3);
   write_run(root / "runs" / "b-s0", "ocean", 0, {1, 5, 6}, 3);
@@ -635,8 +632,7 @@ TEST(Report, ADivergedRunIsReportedAsDivergedWithItsLastValue) {
 // The legend is drawn last, on a white box, in a corner that no curve runs through: a curve
 // falling from the top left to the bottom right leaves the top right free.
 TEST(Report, TheLegendSitsInACornerTheCurvesLeaveFree) {
-  const fs::path root = fs::temp_directory_path() / "ocean_report_test_legend";
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("ocean_report_test_legend");
   for (int seed = 0; seed < 2; ++seed) {
     std::vector<double> falling;
     for (int i = 0; i < 40; ++i) falling.push_back(100.0 - 2.5 * i + seed);
@@ -655,8 +651,7 @@ TEST(Report, TheLegendSitsInACornerTheCurvesLeaveFree) {
   EXPECT_LT(y, 230) << svg;  // the top half of a 460-high one
   EXPECT_NE(svg.find(">pearl (2 seeds)</text>"), std::string::npos) << svg;
   // Flat curves at the bottom and the oracle's line at the top: the legend goes between them.
-  const fs::path low = fs::temp_directory_path() / "ocean_report_test_legend_low";
-  fs::remove_all(low);
+  const fs::path low = fresh_folder("ocean_report_test_legend_low");
   for (int seed = 0; seed < 2; ++seed)
     write_run(low / "runs" / ("pearl-" + std::to_string(seed)), "pearl", seed,
               std::vector<double>(40, 0.0 + seed), 40);
