@@ -249,7 +249,8 @@ std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
   return groups;
 }
 
-std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b) {
+std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b,
+                                                  bool a_within_b) {
   auto by_seed = [](const ReportGroup& g) {
     std::map<std::string, size_t> at;
     for (size_t i = 0; i < g.runs.size(); ++i)
@@ -264,7 +265,8 @@ std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const Re
       d[1].push_back(a.last10[i] - b.last10[j->second]);
     }
   const bool same = d[0].size() == sa.size() && d[0].size() == sb.size();
-  if (!same && d[0].size() < 2) return {};  // one shared seed of several: no interval to draw
+  const bool within = a_within_b && !d[0].empty() && d[0].size() == sa.size();
+  if (!same && !within && d[0].size() < 2) return {};  // one shared seed of several
   return d;
 }
 
@@ -351,10 +353,11 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
   }
   const ReportGroup* still = group_of_agent(groups, "zero-action");
   const ReportGroup* oracle = group_of_agent(groups, "sac-oracle");
-  // Over the seeds a group shares with standing still where paired_by_seed pairs them (standing
-  // still's return depends on the task set, and so on the seed), else the difference of the means.
+  // Over the seeds a group shares with standing still where paired_by_seed pairs them, a group of
+  // one seed among standing still's included (standing still's return depends on the task set,
+  // and so on the seed), else the difference of the means.
   const auto over_still = [&](const ReportGroup& g) {
-    const auto paired = paired_by_seed(g, *still);
+    const auto paired = paired_by_seed(g, *still, true);
     return paired[0].empty() ? mean(g.final_values) - mean(still->final_values) : mean(paired[0]);
   };
   for (size_t k = 0; k < s.groups.size() && still != nullptr; ++k) {
@@ -394,7 +397,7 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
       im.seeds_needed = seeds_needed(ab[0]->final_values, ab[1]->final_values);
       s.improvement = im;
     }
-    const auto paired = paired_by_seed(*ab[0], *ab[1]);
+    const auto paired = paired_by_seed(*ab[0], *ab[1], ab[1] == still);
     if (!paired[0].empty()) {
       ReportSummary::Difference p;
       p.a = diff[0], p.b = diff[1], p.seeds = paired[0].size(), p.by_seed = true;
@@ -676,9 +679,9 @@ std::string report_markdown(const ReportSummary& s) {
   }
   if (refs)
     md << "\nvs still = final minus standing still's (the zero-action group), seed by seed over "
-          "the "
-          "seeds the two share where they ran the same seeds or share at least two (a seed's runs "
-          "share its task set), else the difference of the means"
+          "the seeds the two share where they ran the same seeds, share at least two or standing "
+          "still ran every seed of the group (a seed's runs share its task set), else the "
+          "difference of the means"
        << (oracle ? "; of oracle gain = (final - still) / (oracle - still), the fraction of the "
                     "oracle's gain over standing still a group closes"
                   : "")
@@ -887,8 +890,8 @@ std::string report_page(const ReportSummary& s, const ReportOptions& options,
   }
   if (!s.vs_still.empty()) {
     w << "\nEach group against standing still (`zero-action`): did it learn anything? Paired by "
-         "seed on the seeds the two share, where they ran the same seeds or share at least two (a "
-         "seed's runs share its task set), else the "
+         "seed on the seeds the two share, where they ran the same seeds, share at least two or "
+         "standing still ran every seed of the group (a seed's runs share its task set), else the "
          "difference of the two means, each group's seeds resampled on their own.\n\n"
          "| group | seeds | final - still | 95% CI | last-10 - still | 95% CI |\n"
          "|---|---|---|---|---|---|\n";

@@ -72,8 +72,11 @@ std::vector<ReportGroup> group_runs(const std::vector<ReportRun>& runs,
 /// Per seed that both groups ran exactly once (the same seed gives the same task set): a's
 /// final values minus b's, and the same of the last-10 means. All seeds when the two ran the same
 /// seeds, else the seeds they share when they share at least two (so the oracle's seeds 0-2 pair
-/// with standing still's 0-4); empty otherwise, or when a group repeats a seed.
-std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b);
+/// with standing still's 0-4), or with `a_within_b` when every seed of a is one of b's (one seed
+/// too: how a group is set against standing still); empty otherwise, or when a group repeats a
+/// seed.
+std::array<std::vector<double>, 2> paired_by_seed(const ReportGroup& a, const ReportGroup& b,
+                                                  bool a_within_b = false);
 /// The numbers of a report, every interval drawn once, so that its Markdown and JSON agree.
 struct ReportSummary {
   struct Group {

@@ -409,7 +409,8 @@ TEST(Report, EveryGroupIsSetAgainstStandingStillWhateverItsSeeds) {
 // Standing still's return depends on the task set (Multi-Vel: -|v - goal|), so the oracle at seeds
 // 0-2 is set against standing still at the same seeds, not against the mean of its seeds 0-4: here
 // 100 over it on every seed, where the means would say 90. One shared seed of several pairs
-// nothing.
+// nothing, except a group of one seed against standing still (ProMP's seed 0 beside standing
+// still's 0-4): 7 over it on its seed, where the means would say -3.
 TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
   const fs::path root = fresh_folder("ocean_report_test_shared_seeds");
   for (int seed = 0; seed < 5; ++seed) {
@@ -423,6 +424,7 @@ TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
     if (seed == 4 || seed == 2)  // shares seed 2 only with the oracle, seeds 2 and 4 with still
       write_run(root / "runs" / ("sac-" + std::to_string(seed)), "sac", seed, {still, still + 5},
                 2);
+    if (seed == 3) write_run(root / "runs" / "promp-3", "promp", seed, {still, still + 7}, 2);
   }
   const std::vector<ReportRun> runs = load_runs(std::vector<std::string>{(root / "runs").string()});
   ReportOptions options;
@@ -432,10 +434,15 @@ TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
   const ReportGroup* oracle = group_of_agent(groups, "sac-oracle");
   const ReportGroup* still = group_of_agent(groups, "zero-action");
   const ReportGroup* sac = group_of_agent(groups, "sac");
-  ASSERT_TRUE(oracle && still && sac);
+  const ReportGroup* promp = group_of_agent(groups, "promp");
+  ASSERT_TRUE(oracle && still && sac && promp);
   EXPECT_EQ(paired_by_seed(*oracle, *still)[0], (std::vector<double>{100, 100, 100}));
-  EXPECT_TRUE(paired_by_seed(*sac, *oracle)[0].empty());  // seed 2 alone
+  EXPECT_TRUE(paired_by_seed(*sac, *oracle)[0].empty());        // seed 2 alone
+  EXPECT_TRUE(paired_by_seed(*sac, *oracle, true)[0].empty());  // seed 4 is not the oracle's
   EXPECT_EQ(paired_by_seed(*sac, *still)[0], (std::vector<double>{5, 5}));
+  EXPECT_TRUE(paired_by_seed(*promp, *still)[0].empty());  // one shared seed of five
+  EXPECT_EQ(paired_by_seed(*promp, *still, true)[0], (std::vector<double>{7}));
+  EXPECT_TRUE(paired_by_seed(*still, *promp, true)[0].empty());  // still's seeds are not promp's
   const ReportSummary s = summarize_report(groups, options);
   for (const auto& g : s.groups) {
     if (g.name == "sac-oracle") {
@@ -444,6 +451,8 @@ TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
       EXPECT_DOUBLE_EQ(g.of_oracle, 0.2);
     } else if (g.name == "sac") {
       EXPECT_DOUBLE_EQ(g.vs_still, 5) << "the means say -5";
+    } else if (g.name == "promp") {
+      EXPECT_DOUBLE_EQ(g.vs_still, 7) << "the means say -3";
     }
   }
   for (const auto& v : s.vs_still) {
@@ -451,6 +460,9 @@ TEST(Report, StandingStillPairsOnTheSeedsAGroupShares) {
     if (v.a == "sac-oracle") {
       EXPECT_EQ(v.seeds, 3u);
       EXPECT_DOUBLE_EQ(v.final, 100);
+    } else if (v.a == "promp") {
+      EXPECT_EQ(v.seeds, 1u);
+      EXPECT_DOUBLE_EQ(v.final, 7);
     }
   }
   // The claim pearl (0-4) > the oracle (0-2) is paired on seeds 0-2: -80 each.
