@@ -391,7 +391,11 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
       ReportSummary::Improvement im{diff[0], diff[1], probability_of_improvement(task), {}, "", 0};
       Rng rliable = stream(2021, "P " + diff[0] + " > " + diff[1]);
       im.ci = bootstrap_probability_of_improvement(task, kLevel, options.resamples, rliable);
-      im.verdict = im.ci.low > 0.5    ? diff[0] + " > " + diff[1]
+      // One pair of runs gives P(A > B) 0 or 1 and an interval that is a point: no verdict, as
+      // for a claim.
+      const bool one_seed = std::min(ab[0]->runs.size(), ab[1]->runs.size()) < 2;
+      im.verdict = one_seed           ? std::string("none (one seed: no interval)")
+                   : im.ci.low > 0.5  ? diff[0] + " > " + diff[1]
                    : im.ci.high < 0.5 ? diff[0] + " < " + diff[1]
                                       : "inconclusive";
       im.seeds_needed = seeds_needed(ab[0]->final_values, ab[1]->final_values);

@@ -213,7 +213,8 @@ TEST(Report, UnfinishedRunsAreNamed) {
 }
 
 // A claim on agents still training gets no verdict: its numbers are shown, its verdict is pending;
-// nor does a claim with one seed of either agent (one pair of runs gives P(A > B) 0 or 1).
+// nor does a claim with one seed of either agent (one pair of runs gives P(A > B) 0 or 1), nor the
+// difference of the two groups.
 TEST(Report, AClaimOnUnfinishedRunsIsPending) {
   const fs::path root = fresh_folder("ocean_report_test_pending");
   write_run(root / "runs" / "pearl-s0", "pearl", 0, {1, 2, 3}, 3);
@@ -229,9 +230,13 @@ TEST(Report, AClaimOnUnfinishedRunsIsPending) {
   write_run(root / "runs" / "ocean-s1", "ocean", 1, {5, 6, 7}, 3);
   const ReportSummary done = summarize_report(group_runs(load_runs(paths), options), options);
   EXPECT_EQ(done.claims[0].verdict, "none (one seed: no interval)");
+  ASSERT_TRUE(done.improvement);  // two groups: their difference too, with no verdict either
+  EXPECT_DOUBLE_EQ(done.improvement->probability, 1.0);
+  EXPECT_EQ(done.improvement->verdict, "none (one seed: no interval)");
   write_run(root / "runs" / "pearl-s1", "pearl", 1, {1, 2, 4}, 3);
   const ReportSummary two = summarize_report(group_runs(load_runs(paths), options), options);
   EXPECT_EQ(two.claims[0].verdict, "reproduced");
+  EXPECT_EQ(two.improvement->verdict, "ocean > pearl");
 }
 
 TEST(Report, OneSeedIsOneSeed) {
