@@ -29,6 +29,8 @@ constexpr int kOk = 0, kRunError = 1, kUsageError = 2;
 constexpr double kLevel = 0.95;
 constexpr int kCurveResamples = 2000;
 constexpr size_t kLastN = 10;
+// One pair of runs gives P(A > B) 0 or 1 and an interval that is a point: no verdict.
+constexpr const char* kOneSeedVerdict = "none (one seed: no interval)";
 const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
@@ -391,10 +393,8 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
       ReportSummary::Improvement im{diff[0], diff[1], probability_of_improvement(task), {}, "", 0};
       Rng rliable = stream(2021, "P " + diff[0] + " > " + diff[1]);
       im.ci = bootstrap_probability_of_improvement(task, kLevel, options.resamples, rliable);
-      // One pair of runs gives P(A > B) 0 or 1 and an interval that is a point: no verdict, as
-      // for a claim.
       const bool one_seed = std::min(ab[0]->runs.size(), ab[1]->runs.size()) < 2;
-      im.verdict = one_seed           ? std::string("none (one seed: no interval)")
+      im.verdict = one_seed           ? std::string(kOneSeedVerdict)
                    : im.ci.low > 0.5  ? diff[0] + " > " + diff[1]
                    : im.ci.high < 0.5 ? diff[0] + " < " + diff[1]
                                       : "inconclusive";
@@ -449,8 +449,8 @@ ReportSummary summarize_report(const std::vector<ReportGroup>& groups,
       if (g.name == c.a || g.name == c.b) fewest = std::min(fewest, g.final_values.size());
     if (const int n = unfinished_in(c.a, c.b); n > 0) {  // no verdict on agents still training
       c.verdict = "pending (" + std::to_string(n) + (n == 1 ? " run" : " runs") + " unfinished)";
-    } else if (fewest < 2) {  // one pair of runs: P(A > B) is 0 or 1 and its interval a point
-      c.verdict = "none (one seed: no interval)";
+    } else if (fewest < 2) {
+      c.verdict = kOneSeedVerdict;
     } else if (!c.improvement) {
       c.verdict = "none (a diverged run)";
     } else {
